@@ -12,6 +12,11 @@
 # Usage: tools/bench/simulate_benchmark.sh [BUILD_DIR] [adams|bdf] [extra simulation keys]
 #   (default build-speed, adams). Prints steps, evaluations, wall time and simulated / wall on
 #   one core (OPENBLAS_NUM_THREADS=1, pinned with taskset when it is available).
+# Then the same station with the arrays fixed at zero hinge angle (no hinge axes, no hinge torque:
+# the linear case a direct transient can run) against `flexdyn transient` on the full FE model
+# (decks/full.bdf, 143 grids, 858 DOF) under the same docking pulse over the same 180 s:
+# Newmark at 0.5 ms (14 steps per period of the 136.9 Hz top retained mode, as Adams takes),
+# Rayleigh damping B = 3.2e-5 s (zeta = 0.05 % = g/2 at 5 Hz), output every 0.1 s.
 set -eu
 BUILD=${1:-build-speed}
 INTEGRATOR=${2:-adams}
@@ -112,3 +117,18 @@ start=$(date +%s.%N)
 $PIN "$FLEXDYN" simulate station.toml --out results.h5 2>&1 | tail -1
 end=$(date +%s.%N)
 echo "total wall time including set-up and output: $(echo "$end - $start" | bc) s"
+
+echo "same case with the arrays fixed, against the direct transient of decks/full.bdf:"
+sed -e '/^hinge_axes/d' -e '/^hinge_torque/d' station.toml > fixed.toml
+wall() { # wall time of the whole command, seconds
+  t0=$(date +%s.%N)
+  "$@" >/dev/null 2>"$WORK/last.err" || { cat "$WORK/last.err" >&2; exit 1; }
+  t1=$(date +%s.%N)
+  echo "$t1 - $t0" | bc -l
+}
+s=$(wall $PIN "$FLEXDYN" simulate fixed.toml --out fixed.h5)
+t=$(wall $PIN "$FLEXDYN" transient decks/full.bdf --load 11,1,triangle:1000:1.0 --dt 0.0005 \
+  --duration 180 --rayleigh 0,3.2e-5 --output-interval 0.1 --grids 11,60,70,121 --elements 50 \
+  --out fe.h5)
+printf 'simulate %.2f s (%.0fx real time), transient %.2f s (%.0fx real time), transient / simulate %.1f\n' \
+  "$s" "$(echo "180 / $s" | bc -l)" "$t" "$(echo "180 / $t" | bc -l)" "$(echo "$t / $s" | bc -l)"
