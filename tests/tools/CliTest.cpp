@@ -1,5 +1,7 @@
 // The flexdyn program end to end: help on every command, one-line errors for bad decks with a
 // non-zero exit, and no output left behind.
+#include "tests/tools/RunFlexdyn.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,24 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result flexdyn(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(FLEXDYN_BINARY) + " " + args + " >" + out.string() +
-                          " 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+using flexdyn::test::runFlexdyn;
+using flexdyn::test::slurp;
+using Result = flexdyn::test::RunResult;
 
 class Cli : public ::testing::Test {
 protected:
@@ -51,43 +38,41 @@ protected:
   void expectDeckError(const std::string& text, const std::string& pattern) {
     const fs::path deck = write("deck.bdf", text);
     const fs::path outDir = dir_ / "matrices";
-    const Result r = flexdyn("summary " + deck.string() + " --export-matrices " + outDir.string(),
-                          dir_);
+    const Result r =
+        runFlexdyn("summary " + deck.string() + " --export-matrices " + outDir.string(), dir_);
     EXPECT_NE(r.status, 0) << r.err;
     EXPECT_TRUE(std::regex_search(r.err, std::regex("^flexdyn: error: " + pattern)))
         << "stderr: " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(outDir));
-    for (const auto& e : fs::directory_iterator(dir_))  // no temporaries either
+    for (const auto& e : fs::directory_iterator(dir_)) // no temporaries either
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
 
   fs::path dir_;
 };
 
-const std::string kGood =
-    "MAT1,1,7.0E10,,0.3,2700.\nPBAR,1,1,0.01,2.0E-5,3.0E-5,1.0E-5\n"
-    "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\n"
-    "CBAR,1,1,1,2,0.,1.,0.\nCBAR,2,1,2,3,0.,1.,0.\n";
+const std::string kGood = "MAT1,1,7.0E10,,0.3,2700.\nPBAR,1,1,0.01,2.0E-5,3.0E-5,1.0E-5\n"
+                          "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\n"
+                          "CBAR,1,1,1,2,0.,1.,0.\nCBAR,2,1,2,3,0.,1.,0.\n";
 
-}  // namespace
+} // namespace
 
 TEST_F(Cli, HelpOnEveryCommand) {
-  const Result top = flexdyn("--help", dir_);
+  const Result top = runFlexdyn("--help", dir_);
   EXPECT_EQ(top.status, 0);
   EXPECT_NE(top.out.find("summary"), std::string::npos);
-  const Result sub = flexdyn("summary --help", dir_);
+  const Result sub = runFlexdyn("summary --help", dir_);
   EXPECT_EQ(sub.status, 0);
   EXPECT_NE(sub.out.find("--export-matrices"), std::string::npos);
-  EXPECT_NE(flexdyn("no-such-command", dir_).status, 0);
-  EXPECT_NE(flexdyn("summary --no-such-option", dir_).status, 0);
+  EXPECT_NE(runFlexdyn("no-such-command", dir_).status, 0);
+  EXPECT_NE(runFlexdyn("summary --no-such-option", dir_).status, 0);
 }
 
 TEST_F(Cli, GoodDeckSummaryAndExport) {
   const fs::path deck = write("deck.bdf", kGood);
-  const Result r = flexdyn("summary " + deck.string() + " --export-matrices " +
-                            (dir_ / "m").string(),
-                        dir_);
+  const Result r =
+      runFlexdyn("summary " + deck.string() + " --export-matrices " + (dir_ / "m").string(), dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("grids:    3"), std::string::npos) << r.out;
   // Mass 2700 * 0.01 * 2 = 54, CG at x = 1.
@@ -124,7 +109,7 @@ TEST_F(Cli, DuplicateId) {
 }
 
 TEST_F(Cli, MissingDeckFile) {
-  const Result r = flexdyn("summary " + (dir_ / "nope.bdf").string(), dir_);
+  const Result r = runFlexdyn("summary " + (dir_ / "nope.bdf").string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("nope.bdf"), std::string::npos) << r.err;
 }

@@ -1,6 +1,7 @@
 // flexdyn plot end to end on results files written here with the HDF5 C API: PNG signature
 // and size, SVG axis labels with units, both load methods on one plot, --datasets with
 // selectors, and one-line errors with no files left for a missing dataset or a non-results file.
+#include "tests/tools/RunFlexdyn.hpp"
 #include <hdf5.h>
 
 #include <cmath>
@@ -18,28 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Result run(const std::string& cmdline, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = cmdline + " >" + out.string() + " 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
-
-Result flexdyn(const std::string& args, const fs::path& dir) {
-  return run(std::string(FLEXDYN_BINARY) + " " + args, dir);
-}
+using flexdyn::test::runFlexdyn;
+using flexdyn::test::slurp;
+using Result = flexdyn::test::RunResult;
+using flexdyn::test::runCommand;
 
 /// A minimal results writer: groups on the way are created, optional units attribute.
 class Writer {
@@ -109,8 +92,7 @@ protected:
       q[4 * i] = std::cos(0.1 * t[i]);
       q[4 * i + 3] = std::sin(0.1 * t[i]);
       h[i] = 0.2 * t[i];
-      for (int k = 0; k < 6; ++k)
-        xi[6 * i + k] = std::sin((k + 1) * t[i]);
+      for (int k = 0; k < 6; ++k) xi[6 * i + k] = std::sin((k + 1) * t[i]);
     }
     w.dataset("/time", t, {hsize_t(nt)}, "s");
     w.dataset("/loads/array1/modal_acceleration/force", f, {hsize_t(nt), 3});
@@ -121,8 +103,7 @@ protected:
     w.dataset("/states/hinge_angles/array1", h, {hsize_t(nt)}, "rad");
     w.dataset("/states/station_modes", xi, {hsize_t(nt), 6});
     std::vector<double> grid(nt * 2 * 6);
-    for (size_t i = 0; i < grid.size(); ++i)
-      grid[i] = 1e-3 * static_cast<double>(i);
+    for (size_t i = 0; i < grid.size(); ++i) grid[i] = 1e-3 * static_cast<double>(i);
     w.dataset("/grids/displacement", grid, {hsize_t(nt), 2, 6}, "ft");
     return file;
   }
@@ -140,7 +121,7 @@ bool isPng(const fs::path& p) {
 TEST_F(PlotCommand, AllWritesPngAndSvgWithUnits) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "plots";
-  const Result r = flexdyn("plot " + file.string() + " --out " + out.string(), dir_);
+  const Result r = runFlexdyn("plot " + file.string() + " --out " + out.string(), dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   // 6 load plots (force/moment x, y, z), attitude, hinge, modes: 9 figures, 2 formats each.
   for (const std::string stem :
@@ -172,8 +153,8 @@ TEST_F(PlotCommand, AllWritesPngAndSvgWithUnits) {
 TEST_F(PlotCommand, WhatSelectsOneGroupAndFormatOneType) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "hinges";
-  const Result r =
-      flexdyn("plot " + file.string() + " --what hinges --format svg --out " + out.string(), dir_);
+  const Result r = runFlexdyn(
+      "plot " + file.string() + " --what hinges --format svg --out " + out.string(), dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "states_hinge_angles_array1.svg"));
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
@@ -182,11 +163,11 @@ TEST_F(PlotCommand, WhatSelectsOneGroupAndFormatOneType) {
 TEST_F(PlotCommand, DatasetsWithSelectors) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "ds";
-  const Result r = flexdyn("plot " + file.string() +
-                               " --datasets /states/station_modes[2],/grids/displacement[1,2]"
-                               " --format png --out " +
-                               out.string(),
-                           dir_);
+  const Result r = runFlexdyn("plot " + file.string() +
+                                  " --datasets /states/station_modes[2],/grids/displacement[1,2]"
+                                  " --format png --out " +
+                                  out.string(),
+                              dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(isPng(out / "states_station_modes_2.png"));
   EXPECT_TRUE(isPng(out / "grids_displacement_1_2.png"));
@@ -197,7 +178,7 @@ TEST_F(PlotCommand, MissingDatasetIsOneLineErrorAndNoFiles) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "none";
   const Result r =
-      flexdyn("plot " + file.string() + " --datasets /time,/nope/x --out " + out.string(), dir_);
+      runFlexdyn("plot " + file.string() + " --datasets /time,/nope/x --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_TRUE(std::regex_search(r.err, std::regex("^flexdyn: error: .*/nope/x: no such dataset")))
       << r.err;
@@ -208,7 +189,7 @@ TEST_F(PlotCommand, MissingDatasetIsOneLineErrorAndNoFiles) {
 TEST_F(PlotCommand, RankThreeWithoutSelectorIsAnError) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "rank";
-  const Result r = flexdyn(
+  const Result r = runFlexdyn(
       "plot " + file.string() + " --datasets /grids/displacement --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("/grids/displacement[i,j]"), std::string::npos) << r.err;
@@ -219,7 +200,7 @@ TEST_F(PlotCommand, NonResultsFilesAreRejected) {
   const fs::path out = dir_ / "none";
   // Not HDF5 at all.
   std::ofstream(dir_ / "deck.bdf") << "GRID,1,,0.,0.,0.\n";
-  Result r = flexdyn("plot " + (dir_ / "deck.bdf").string() + " --out " + out.string(), dir_);
+  Result r = runFlexdyn("plot " + (dir_ / "deck.bdf").string() + " --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_TRUE(std::regex_search(r.err, std::regex("^flexdyn: error: .*deck.bdf: not an HDF5 file")))
       << r.err;
@@ -229,12 +210,12 @@ TEST_F(PlotCommand, NonResultsFilesAreRejected) {
     Writer w(dir_ / "db.h5");
     w.dataset("/components/a/modes/frequency_hz", {1.0, 2.0}, {2});
   }
-  r = flexdyn("plot " + (dir_ / "db.h5").string() + " --out " + out.string(), dir_);
+  r = runFlexdyn("plot " + (dir_ / "db.h5").string() + " --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("/time: is missing (not a results file)"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   // Missing file.
-  r = flexdyn("plot " + (dir_ / "absent.h5").string() + " --out " + out.string(), dir_);
+  r = runFlexdyn("plot " + (dir_ / "absent.h5").string() + " --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("absent.h5: no such file"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -248,11 +229,11 @@ TEST_F(PlotCommand, NothingToPlotNamesTheWayOut) {
     w.dataset("/energy/kinetic", {0.0, 1.0}, {2});
   }
   const fs::path out = dir_ / "none";
-  Result r = flexdyn("plot " + file.string() + " --out " + out.string(), dir_);
+  Result r = runFlexdyn("plot " + file.string() + " --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("nothing to plot"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  r = flexdyn("plot " + file.string() + " --what loads --out " + out.string(), dir_);
+  r = runFlexdyn("plot " + file.string() + " --what loads --out " + out.string(), dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no interaction loads"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -261,9 +242,9 @@ TEST_F(PlotCommand, NothingToPlotNamesTheWayOut) {
 TEST_F(PlotCommand, MissingGnuplotIsAClearError) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "none";
-  const Result r = run("PATH=/nonexistent " + std::string(FLEXDYN_BINARY) + " plot " +
-                           file.string() + " --out " + out.string(),
-                       dir_);
+  const Result r = runCommand("PATH=/nonexistent " + std::string(FLEXDYN_BINARY) + " plot " +
+                                  file.string() + " --out " + out.string(),
+                              dir_);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("gnuplot not found on PATH (install the Debian package gnuplot-nox)"),
             std::string::npos)
@@ -275,14 +256,14 @@ TEST_F(PlotCommand, DirectTransientOutput) {
   // `flexdyn transient` on the shipped Figure 14 beam, then its grid motion and energy.
   const fs::path deck = fs::path(FLEXDYN_SOURCE_DIR) / "data/decks/free_beam_40.bdf";
   const fs::path fe = dir_ / "fe.h5";
-  Result r = flexdyn("transient " + deck.string() +
-                         " --load 21,2,step:1 --dt 0.002 --duration 0.2 --out " + fe.string(),
-                     dir_);
+  Result r = runFlexdyn("transient " + deck.string() +
+                            " --load 21,2,step:1 --dt 0.002 --duration 0.2 --out " + fe.string(),
+                        dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const fs::path out = dir_ / "fe";
-  r = flexdyn("plot " + fe.string() +
-                  " --datasets /grids/displacement[20,1],/energy/kinetic --out " + out.string(),
-              dir_);
+  r = runFlexdyn("plot " + fe.string() +
+                     " --datasets /grids/displacement[20,1],/energy/kinetic --out " + out.string(),
+                 dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(isPng(out / "grids_displacement_20_1.png"));
   const std::string svg = slurp(out / "grids_displacement_20_1.svg");

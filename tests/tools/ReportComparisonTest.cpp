@@ -11,6 +11,7 @@
 // modes, 2 cantilever modes per appendage) by modal acceleration and by modal displacement,
 // against -M1 at end A of the appendage's root element of the 79-grid model: peak within 5 %.
 #include "solve/ResultsReader.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,25 +28,9 @@ using flexdyn::solve::ResultsReader;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Result run(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd " + dir.string() + " && " + std::string(FLEXDYN_BINARY) + " " +
-                          args + " >" + out.string() + " 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+using flexdyn::test::runFlexdyn;
+using flexdyn::test::slurp;
+using Result = flexdyn::test::RunResult;
 
 /// Column `col` of a [nt, k] dataset, or element `e`, quantity `col` of a [nt, ne, 12] one.
 std::vector<double> column(const ResultsReader& r, const std::string& path, std::size_t col,
@@ -99,19 +84,21 @@ protected:
     fs::copy_file(src / "data/scenarios/fig14_free_beam_shear.toml", dir_ / "fig14.toml");
     fs::copy_file(src / "data/scenarios/fig18_t_beam.toml", dir_ / "fig18.toml");
     const std::string decks = (src / "data/decks").string();
-    for (const std::string& args : {
-             // Figures 13-14: the synthesis' cantilever half and the lumped 40-element free beam.
-             "modes " + decks + "/fig14_cantilever_half.bdf --out fig14_cantilever_half.h5 "
-                                "--component half --nmodes 10 --interface 1 -q",
-             std::string("mesh beam --elements 40 --length 20 --mass 10 --f1 0.5 --free --planar "
-                         "--lumped --out free_beam_40_lumped.bdf"),
-             // Figures 17-18: the 3-D centre member (a free-free station) and the appendage.
-             std::string("mesh t-beam --part centre --out t_beam_centre_3d.bdf"),
-             std::string("modes t_beam_centre_3d.bdf --out t_beam.h5 --component centre "
-                         "--nmodes 16 -q"),
-             "modes " + decks + "/t_beam_appendage.bdf --out t_beam.h5 --component appendage "
-                                "--nmodes 4 --interface 100 -q"}) {
-      const Result r = run(args, dir_);
+    for (const std::string& args :
+         {// Figures 13-14: the synthesis' cantilever half and the lumped 40-element free beam.
+          "modes " + decks +
+              "/fig14_cantilever_half.bdf --out fig14_cantilever_half.h5 "
+              "--component half --nmodes 10 --interface 1 -q",
+          std::string("mesh beam --elements 40 --length 20 --mass 10 --f1 0.5 --free --planar "
+                      "--lumped --out free_beam_40_lumped.bdf"),
+          // Figures 17-18: the 3-D centre member (a free-free station) and the appendage.
+          std::string("mesh t-beam --part centre --out t_beam_centre_3d.bdf"),
+          std::string("modes t_beam_centre_3d.bdf --out t_beam.h5 --component centre "
+                      "--nmodes 16 -q"),
+          "modes " + decks +
+              "/t_beam_appendage.bdf --out t_beam.h5 --component appendage "
+              "--nmodes 4 --interface 100 -q"}) {
+      const Result r = runFlexdyn(args, dir_);
       ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
     }
   }
@@ -124,19 +111,19 @@ fs::path ReportComparison::dir_;
 } // namespace
 
 TEST_F(ReportComparison, Figure14QuarterSpanShearSynthesisAgainstDirectTransient) {
-  Result r = run("simulate fig14.toml --out fig14_sim.h5", dir_);
+  Result r = runFlexdyn("simulate fig14.toml --out fig14_sim.h5", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   // The reference: HHT alpha = -0.1 at dt = 2.5e-4 s (docs/validation.md, direct transient
   // refinement study: dt <= 2.5e-4 s or HHT with a small alpha), output at the scenario's
   // 2.5e-4 s. Newmark at dt = 1.25e-4 s is the undamped check of the same model.
-  r = run("transient free_beam_40_lumped.bdf --load 21,2,step:1 --dt 0.00025 --method hht "
-          "--alpha -0.1 --duration 0.64 --output-interval 0.00025 --elements 10 --grids 21 "
-          "--out fig14_fe.h5",
-          dir_);
+  r = runFlexdyn("transient free_beam_40_lumped.bdf --load 21,2,step:1 --dt 0.00025 --method hht "
+                 "--alpha -0.1 --duration 0.64 --output-interval 0.00025 --elements 10 --grids 21 "
+                 "--out fig14_fe.h5",
+                 dir_);
   ASSERT_EQ(r.status, 0) << r.err;
-  r = run("transient free_beam_40_lumped.bdf --load 21,2,step:1 --dt 0.000125 "
-          "--duration 0.64 --output-interval 0.00025 --elements 10 --out fig14_nm.h5",
-          dir_);
+  r = runFlexdyn("transient free_beam_40_lumped.bdf --load 21,2,step:1 --dt 0.000125 "
+                 "--duration 0.64 --output-interval 0.00025 --elements 10 --out fig14_nm.h5",
+                 dir_);
   ASSERT_EQ(r.status, 0) << r.err;
 
   const ResultsReader sim(dir_ / "fig14_sim.h5"), fe(dir_ / "fig14_fe.h5"),
@@ -160,18 +147,19 @@ TEST_F(ReportComparison, Figure14QuarterSpanShearSynthesisAgainstDirectTransient
   const double rms = rmsDifference(vs, vf, n);
   const double pn = peak(vn, n), rmsN = rmsDifference(vs, vn, n);
   // Band-limited: a centred 9-sample (2.25 ms) moving average of both (first zero at 444 Hz,
-  // gain 0.87 at the 5th symmetric mode, 126 Hz) removes the mesh modes above the synthesis' band that carry the
-  // raw transient's spikes (the report: "higher frequency transients ... in the NASTRAN
-  // solution which are due to the inherent representation of all beam modes").
+  // gain 0.87 at the 5th symmetric mode, 126 Hz) removes the mesh modes above the synthesis' band
+  // that carry the raw transient's spikes (the report: "higher frequency transients ... in the
+  // NASTRAN solution which are due to the inherent representation of all beam modes").
   const std::vector<double> fs = movingAverage(vs, 4), ff = movingAverage(vf, 4);
   const double pfs = peak(fs, n), pff = peak(ff, n), rmsF = rmsDifference(fs, ff, n);
-  std::printf("Figure 14 (window %zu outputs): peak synthesis %.5f lbf; HHT(-0.1, 2.5e-4) %.5f "
-              "(%+.2f %%), RMS difference %.2f %% of its peak; Newmark(1.25e-4) %.5f (%+.2f %%), "
-              "RMS %.2f %%; band-limited (2.25 ms): peaks %.5f, %.5f (%+.2f %%), RMS %.2f %% of the "
-              "transient peak; means %.5f, %.5f; V(0) %.5f, %.5f\n",
-              n, ps, pf, 100.0 * (ps / pf - 1.0), 100.0 * rms / pf, pn, 100.0 * (ps / pn - 1.0),
-              100.0 * rmsN / pn, pfs, pff, 100.0 * (pfs / pff - 1.0), 100.0 * rmsF / pff,
-              mean(vs, n), mean(vf, n), vs[0], vf[0]);
+  std::printf(
+      "Figure 14 (window %zu outputs): peak synthesis %.5f lbf; HHT(-0.1, 2.5e-4) %.5f "
+      "(%+.2f %%), RMS difference %.2f %% of its peak; Newmark(1.25e-4) %.5f (%+.2f %%), "
+      "RMS %.2f %%; band-limited (2.25 ms): peaks %.5f, %.5f (%+.2f %%), RMS %.2f %% of the "
+      "transient peak; means %.5f, %.5f; V(0) %.5f, %.5f\n",
+      n, ps, pf, 100.0 * (ps / pf - 1.0), 100.0 * rms / pf, pn, 100.0 * (ps / pn - 1.0),
+      100.0 * rmsN / pn, pfs, pff, 100.0 * (pfs / pff - 1.0), 100.0 * rmsF / pff, mean(vs, n),
+      mean(vf, n), vs[0], vf[0]);
   // The brief's criteria. Peak: met against the HHT reference. RMS < 10 % of the peak: met
   // band-limited only; the raw RMS (10.8 % HHT, 12.3 % Newmark) is bounded as a regression
   // check (docs/validation.md, "Figures 13-14").
@@ -195,12 +183,12 @@ TEST_F(ReportComparison, Figure14QuarterSpanShearSynthesisAgainstDirectTransient
 }
 
 TEST_F(ReportComparison, Figure18InteractionMomentBothMethodsAgainstDirectTransient) {
-  Result r = run("simulate fig18.toml --out fig18_sim.h5", dir_);
+  Result r = runFlexdyn("simulate fig18.toml --out fig18_sim.h5", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
-  r = run(std::string("transient ") + FLEXDYN_SOURCE_DIR +
-                  "/data/decks/t_beam_full.bdf --load 1,1,step:1 --dt 0.00025 --duration 3 "
-                  "--output-interval 0.001 --elements 101,201 --grids 1,39 --out fig18_fe.h5",
-              dir_);
+  r = runFlexdyn(std::string("transient ") + FLEXDYN_SOURCE_DIR +
+                     "/data/decks/t_beam_full.bdf --load 1,1,step:1 --dt 0.00025 --duration 3 "
+                     "--output-interval 0.001 --elements 101,201 --grids 1,39 --out fig18_fe.h5",
+                 dir_);
   ASSERT_EQ(r.status, 0) << r.err;
 
   const ResultsReader sim(dir_ / "fig18_sim.h5"), fe(dir_ / "fig18_fe.h5");

@@ -2,6 +2,7 @@
 // command line, the printed table, what is written, and one-line errors that leave the
 // database byte-identical.
 #include "tests/synth/DenseComponent.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include "fem/ModelGenerators.hpp"
 #include "synth/ModalDatabase.hpp"
@@ -20,17 +21,9 @@ using namespace flexdyn;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using flexdyn::test::runFlexdyn;
+using flexdyn::test::slurp;
+using Result = flexdyn::test::RunResult;
 
 class SelectCommand : public ::testing::Test {
 protected:
@@ -58,11 +51,7 @@ protected:
   void TearDown() override { fs::remove_all(dir_); }
 
   Result run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FLEXDYN_BINARY) + " select " + db_.string() + " " + args +
-                            " >" + out.string() + " 2>" + err.string();
-    const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+    return runFlexdyn("select " + db_.string() + " " + args, dir_);
   }
 
   synth::ComponentModes read(const std::string& name) {

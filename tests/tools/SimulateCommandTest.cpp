@@ -1,6 +1,8 @@
 // flexdyn simulate end to end on the shipped Table 3 scenario (CSV export checked against the
 // report's time-zero values and the eq. 37 identity), the summary listing, and the error
 // contract: one-line file:line:column message naming the key, non-zero exit, nothing written.
+#include "tests/tools/RunFlexdyn.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,25 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Result flexdyn(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd " + dir.string() + " && " + std::string(FLEXDYN_BINARY) + " " +
-                          args + " >" + out.string() + " 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+using flexdyn::test::runFlexdyn;
+using flexdyn::test::slurp;
+using Result = flexdyn::test::RunResult;
 
 /// Second line (first data row) of a CSV, as numbers.
 std::vector<double> firstRow(const fs::path& p) {
@@ -54,10 +40,11 @@ protected:
     fs::create_directories(dir_);
     const fs::path src(FLEXDYN_SOURCE_DIR);
     fs::copy_file(src / "data/scenarios/table3_simulate.toml", dir_ / "t3.toml");
-    const Result r = flexdyn("modes " + (src / "data/decks/table1_table3_cantilever.bdf").string() +
-                                 " --out table1_table3_cantilever.h5 --component cantilever "
-                                 "--nmodes 10 --interface 1 --normalize grid:41,2 -q",
-                             dir_);
+    const Result r =
+        runFlexdyn("modes " + (src / "data/decks/table1_table3_cantilever.bdf").string() +
+                       " --out table1_table3_cantilever.h5 --component cantilever "
+                       "--nmodes 10 --interface 1 --normalize grid:41,2 -q",
+                   dir_);
     ASSERT_EQ(r.status, 0) << r.err;
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -74,7 +61,7 @@ protected:
   }
 
   void expectFailure(const std::string& scenario, const std::string& pattern) {
-    const Result r = flexdyn("simulate " + scenario + " --out bad.h5 --csv badcsv", dir_);
+    const Result r = runFlexdyn("simulate " + scenario + " --out bad.h5 --csv badcsv", dir_);
     EXPECT_NE(r.status, 0) << r.out;
     EXPECT_TRUE(std::regex_search(r.err, std::regex("^flexdyn: error: " + pattern))) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -92,15 +79,15 @@ fs::path SimulateCommand::dir_;
 } // namespace
 
 TEST_F(SimulateCommand, Help) {
-  const Result r = flexdyn("simulate --help", dir_);
+  const Result r = runFlexdyn("simulate --help", dir_);
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("--out"), std::string::npos);
   EXPECT_NE(r.out.find("--csv"), std::string::npos);
-  EXPECT_NE(flexdyn("--help", dir_).out.find("simulate"), std::string::npos);
+  EXPECT_NE(runFlexdyn("--help", dir_).out.find("simulate"), std::string::npos);
 }
 
 TEST_F(SimulateCommand, Table3ResultsListingAndCsv) {
-  const Result r = flexdyn("simulate t3.toml --out t3.h5 --csv csv --listing t3.txt", dir_);
+  const Result r = runFlexdyn("simulate t3.toml --out t3.h5 --csv csv --listing t3.txt", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "t3.h5"));
   EXPECT_NE(r.err.find("flexdyn simulate: 100%"), std::string::npos) << r.err; // progress
@@ -129,16 +116,22 @@ TEST_F(SimulateCommand, Table3ResultsListingAndCsv) {
 TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
   expectFailure(variant("nodb.toml", "\"table1_table3_cantilever.h5\"", "\"missing.h5\"").string(),
                 ".*nodb.toml:2[0-9]:[0-9]+: appendage\\[1\\]\\.database: no such database");
-  expectFailure(variant("grid.toml", "", "\n[[force]]\ngrid = 99\nforce = [1.0, 0.0, 0.0]\n").string(),
-                ".*grid.toml:[34][0-9]:[0-9]+: force\\[1\\]\\.grid: the station is rigid and has no grids");
-  expectFailure(variant("axis.toml", "modes = [1, 2, 3, 4, 5]",
-                        "modes = [1, 2, 3, 4, 5]\nhinge_axes = [[0.0, 0.0, 0.0]]")
-                    .string(),
-                ".*axis.toml:2[0-9]:[0-9]+: appendage\\[1\\]\\.hinge_axes\\[1\\]: zero-length hinge axis");
+  expectFailure(
+      variant("grid.toml", "", "\n[[force]]\ngrid = 99\nforce = [1.0, 0.0, 0.0]\n").string(),
+      ".*grid.toml:[34][0-9]:[0-9]+: force\\[1\\]\\.grid: the station is rigid and has no grids");
+  expectFailure(
+      variant("axis.toml", "modes = [1, 2, 3, 4, 5]",
+              "modes = [1, 2, 3, 4, 5]\nhinge_axes = [[0.0, 0.0, 0.0]]")
+          .string(),
+      ".*axis.toml:2[0-9]:[0-9]+: appendage\\[1\\]\\.hinge_axes\\[1\\]: zero-length hinge axis");
   expectFailure(variant("key.toml", "rtol = 1e-10", "rtoll = 1e-10").string(),
                 ".*key.toml:[0-9]+:[0-9]+: simulation\\.rtoll: unknown key");
-  expectFailure(variant("hist.toml", "", "\n[[force]]\npoint = [0.0, 0.0, 0.0]\nforce = [1.0, 0.0, 0.0]\nhistory = \"triangle:10\"\n").string(),
+  expectFailure(variant("hist.toml", "",
+                        "\n[[force]]\npoint = [0.0, 0.0, 0.0]\nforce = [1.0, 0.0, 0.0]\nhistory = "
+                        "\"triangle:10\"\n")
+                    .string(),
                 ".*hist.toml:[0-9]+:[0-9]+: force\\[1\\]\\.history: ");
-  expectFailure(variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
-                ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
+  expectFailure(
+      variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
+      ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
 }

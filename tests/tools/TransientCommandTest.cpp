@@ -2,6 +2,7 @@
 // API), matches the SDOF closed form, and bad decks, loads or options give a non-zero exit, a
 // one-line error and no output file.
 #include "synth/detail/Hdf5.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,10 +19,7 @@ namespace h5 = flexdyn::synth::detail;
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
+using flexdyn::test::RunResult;
 
 class TransientCli : public ::testing::Test {
 protected:
@@ -34,19 +32,7 @@ protected:
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  RunResult flexdyn(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd " + dir_.string() + " && " + std::string(FLEXDYN_BINARY) + " " +
-                            args + " >" + out.string() + " 2>" + err.string();
-    const int raw = std::system(cmd.c_str());
-    auto slurp = [](const fs::path& p) {
-      std::ifstream in(p);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      return ss.str();
-    };
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-  }
+  RunResult flexdyn(const std::string& args) const { return flexdyn::test::runFlexdyn(args, dir_); }
 
   /// No file named like the output (o.h5, or a temporary .o.h5.tmp-*) was written or left.
   bool noOutput(const std::string& out = "o.h5") const {

@@ -1,0 +1,40 @@
+#pragma once
+// Runs the flexdyn binary (or any shell command) for the end-to-end tests: exit status, stdout
+// and stderr, captured in files in the test's directory.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace flexdyn::test {
+
+struct RunResult {
+  int status = -1; // exit status, -1 if the command did not exit normally
+  std::string out, err;
+};
+
+/// The whole file, bytes as they are ("" if it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs the shell command line from `dir` (relative paths are under it).
+inline RunResult runCommand(const std::string& commandLine, const std::filesystem::path& dir) {
+  const std::filesystem::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = "cd '" + dir.string() + "' && " + commandLine + " >'" + out.string() +
+                          "' 2>'" + err.string() + "'";
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+/// `flexdyn ARGS`, run from `dir`.
+inline RunResult runFlexdyn(const std::string& args, const std::filesystem::path& dir) {
+  return runCommand(std::string(FLEXDYN_BINARY) + " " + args, dir);
+}
+
+} // namespace flexdyn::test
