@@ -1,5 +1,6 @@
 #include "fem/ConstrainedSystem.hpp"
 
+#include "fem/CrossProductMatrix.hpp"
 #include "fem/DeckError.hpp"
 
 #include <functional>
@@ -18,12 +19,6 @@ Mat6 dofAxes(const Model& model, int grid) { // u_basic = T u_global at one grid
   T.topLeftCorner<3, 3>() = R;
   T.bottomRightCorner<3, 3>() = R;
   return T;
-}
-
-Mat3 skew(const Vec3& r) {
-  Mat3 s;
-  s << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
-  return s;
 }
 
 struct RigidRows {

@@ -8,12 +8,6 @@
 
 namespace flexdyn::solve {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 namespace {
 
 Eigen::MatrixXd columns(const synth::ComponentModes& c, const std::vector<std::int64_t>& modes) {

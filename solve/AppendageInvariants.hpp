@@ -11,6 +11,7 @@
 // inertias, L = sum m Psi (V_i, Table 2), sum m rho~ Psi (modal moments M_i) and Psi^T M Psi.
 // Mz is exact at the undeformed geometry for a lumped or a consistent mass matrix.
 
+#include "fem/CrossProductMatrix.hpp"
 #include "synth/ComponentModes.hpp"
 
 #include <Eigen/Dense>
@@ -63,7 +64,6 @@ struct ModalProperties {
 ModalProperties modalProperties(const synth::ComponentModes& c,
                                 const std::vector<std::int64_t>& modes, const BodyInvariants& inv);
 
-/// 3x3 cross-product matrix: skew(v) w = v x w.
-Eigen::Matrix3d skew(const Eigen::Vector3d& v);
+using fem::skew; // the cross-product matrix, fem/CrossProductMatrix.hpp
 
 } // namespace flexdyn::solve

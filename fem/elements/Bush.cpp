@@ -16,7 +16,7 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 /// Rigid transfer from grid g to point C: [u_C; th_C] = [I, -r~; 0, I] [u_g; th_g], r = C - x_g.
 Mat6 rigidTransfer(const Vec3& r) {
   Mat6 d = Mat6::Identity();
-  d.topRightCorner<3, 3>() = -detail::skew(r);
+  d.topRightCorner<3, 3>() = -skew(r);
   return d;
 }
 

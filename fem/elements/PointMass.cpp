@@ -19,7 +19,7 @@ Mat6 pointMassMatrix(double m, const Vec3& offset, const Mat3& inertiaAboutCg) {
 
   // v_cg = v + w x r = v - r~ w, so T = 1/2 m |v - r~ w|^2 + 1/2 w^T I w gives
   // M = [m I, -m r~; m r~, I_cg - m r~ r~]  (-r~ r~ = |r|^2 I - r r^T: parallel axes).
-  const Mat3 rt = detail::skew(offset);
+  const Mat3 rt = skew(offset);
   Mat6 M;
   M.topLeftCorner<3, 3>() = m * Mat3::Identity();
   M.topRightCorner<3, 3>() = -m * rt;

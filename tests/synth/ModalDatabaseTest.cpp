@@ -1,5 +1,6 @@
 // Modal database: round trips, add/replace, atomic failure, typed errors, h5py interoperability,
 // and the rigid-body properties of a mass matrix against closed forms.
+#include "fem/CrossProductMatrix.hpp"
 #include "synth/ModalDatabase.hpp"
 
 #include <gtest/gtest.h>
@@ -26,11 +27,7 @@ namespace {
 
 const Units kUnits{"ft", "slug", "s", "lbf"};
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
+using flexdyn::fem::skew;
 
 /// A consistent component: 6 DOFs per grid, a symmetric mass matrix with off-diagonal terms,
 /// random shapes, and generalized masses and rigid properties computed from them.

@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of the two-node elements: 6 DOFs per grid (T1 T2 T3 R1 R2 R3), grid A then B.
 
+#include "fem/CrossProductMatrix.hpp"
 #include "fem/Model.hpp"
 
 #include <Eigen/Dense>
@@ -13,13 +14,6 @@
 namespace flexdyn::fem::detail {
 
 using Mat12 = Eigen::Matrix<double, 12, 12>;
-
-/// Skew matrix: skew(r) * x = r x x.
-inline Mat3 skew(const Vec3& r) {
-  Mat3 s;
-  s << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
-  return s;
-}
 
 /// Local -> basic for a 12-DOF element: T = diag(R, R, R, R), R's columns the element axes in
 /// basic, so u_basic = T u_local and K_basic = T K_local T^T.
