@@ -64,13 +64,7 @@ private:
 
 class PlotCommand : public ::testing::Test {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flexdyn-plot-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = flexdyn::test::emptyDirectory("flexdyn-plot", true); }
   void TearDown() override { fs::remove_all(dir_); }
 
   /// A coupled-solver-like results file: time, one appendage's loads by both methods, an

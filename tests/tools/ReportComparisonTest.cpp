@@ -77,9 +77,7 @@ double mean(const std::vector<double>& v, std::size_t n) {
 class ReportComparison : public ::testing::Test {
 protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("flexdyn-report-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = flexdyn::test::emptyDirectory("flexdyn-report");
     const fs::path src(FLEXDYN_SOURCE_DIR);
     fs::copy_file(src / "data/scenarios/fig14_free_beam_shear.toml", dir_ / "fig14.toml");
     fs::copy_file(src / "data/scenarios/fig18_t_beam.toml", dir_ / "fig18.toml");

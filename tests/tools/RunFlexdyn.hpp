@@ -1,12 +1,14 @@
 #pragma once
-// Runs the flexdyn binary (or any shell command) for the end-to-end tests: exit status, stdout
-// and stderr, captured in files in the test's directory.
+// Scratch directories and runs of the flexdyn binary (or any shell command) for the end-to-end
+// tests: exit status, stdout and stderr, captured in files in the test's directory.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace flexdyn::test {
 
@@ -21,6 +23,18 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// A new, empty directory under the system's temporary one: NAME-PID, or NAME-PID-TEST with the
+/// running test's name (per-test directories).
+inline std::filesystem::path emptyDirectory(const std::string& name, bool perTest = false) {
+  std::string leaf = name + "-" + std::to_string(::getpid());
+  if (perTest)
+    leaf += std::string("-") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / leaf;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
 }
 
 /// Runs the shell command line from `dir` (relative paths are under it).

@@ -28,11 +28,7 @@ using Result = flexdyn::test::RunResult;
 class SelectCommand : public ::testing::Test {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flexdyn-select-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = flexdyn::test::emptyDirectory("flexdyn-select", true);
     db_ = dir_ / "modes.h5";
     static const synth::ComponentModes beam = test::denseComponent(
         std::string(FLEXDYN_SOURCE_DIR) + "/data/decks/table2_cantilever_planar.bdf",

@@ -35,9 +35,7 @@ std::vector<double> firstRow(const fs::path& p) {
 class SimulateCommand : public ::testing::Test {
 protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("flexdyn-simulate-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = flexdyn::test::emptyDirectory("flexdyn-simulate");
     const fs::path src(FLEXDYN_SOURCE_DIR);
     fs::copy_file(src / "data/scenarios/table3_simulate.toml", dir_ / "t3.toml");
     const Result r =

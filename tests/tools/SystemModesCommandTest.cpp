@@ -43,9 +43,7 @@ std::vector<std::vector<std::string>> csvRows(const fs::path& p) {
 class SystemModesCommand : public ::testing::Test {
 protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("flexdyn-system-modes-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = flexdyn::test::emptyDirectory("flexdyn-system-modes");
     const fs::path src(FLEXDYN_SOURCE_DIR);
     for (const char* s :
          {"table1_free_beam.toml", "table3_five_modes.toml", "table3_first_mode.toml"})

@@ -23,13 +23,7 @@ using flexdyn::test::RunResult;
 
 class TransientCli : public ::testing::Test {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flexdyn-transient-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = flexdyn::test::emptyDirectory("flexdyn-transient", true); }
   void TearDown() override { fs::remove_all(dir_); }
 
   RunResult flexdyn(const std::string& args) const { return flexdyn::test::runFlexdyn(args, dir_); }
