@@ -1,6 +1,7 @@
 #include "solve/CoupledSystem.hpp"
 
 #include "synth/ModalInvariants.hpp"
+#include "synth/StationBoundary.hpp"
 
 #include <cmath>
 #include <map>
@@ -51,9 +52,8 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   ns_ = sc ? static_cast<Eigen::Index>(station.modes.size()) : 0;
   S_ = 6 + ns_;
   if (sc) {
-    if (sc->boundary != synth::Boundary::FreeFree)
-      throw CoupledSystemError("station " + station.name + ": component " + sc->name +
-                               " must have free-free modes");
+    if (const auto problem = synth::stationBoundaryProblem(*sc, station.rigidDofs))
+      throw CoupledSystemError("station " + station.name + ": " + *problem);
     const BodyInvariants si = bodyInvariants(*sc, Eigen::Vector3d::Zero(), station.modes);
     Mst_ = si.Mz;
     const ModalProperties mp = modalProperties(*sc, station.modes, si);

@@ -4,6 +4,7 @@
 #include "solve/detail/TomlTable.hpp"
 #include "synth/ModalDatabase.hpp"
 #include "synth/ModalInvariants.hpp"
+#include "synth/StationBoundary.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -429,11 +430,8 @@ Structure buildStructure(const Scenario& s) {
   if (s.station.flexible) {
     const ComponentRef& r = *s.station.flexible;
     station.component = readComponent(dbs, r, s);
-    if (station.component->boundary != synth::Boundary::FreeFree)
-      throw ScenarioError(r.componentAt, r.section + ".component",
-                          "component " + r.component + " has " +
-                              std::string(synth::toString(station.component->boundary)) +
-                              " modes; the station needs free-free modes");
+    if (const auto problem = synth::stationBoundaryProblem(*station.component, station.rigidDofs))
+      throw ScenarioError(r.componentAt, r.section + ".component", *problem);
     station.modes = resolveModes(r, *station.component, true);
   } else {
     station.rigid = *s.station.rigid;

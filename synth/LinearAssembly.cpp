@@ -1,6 +1,7 @@
 #include "synth/LinearAssembly.hpp"
 
 #include "synth/ModalInvariants.hpp"
+#include "synth/StationBoundary.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -101,9 +102,8 @@ LinearAssembly::LinearAssembly(StationModel station, std::vector<AppendageModel>
   std::optional<Units> units;
   const std::string sWho = "station " + station_.name;
   if (sc) {
-    if (sc->boundary != Boundary::FreeFree)
-      throw AssemblyError(sWho + ": component " + sc->name + " must have free-free modes (it is " +
-                          std::string(toString(sc->boundary)) + ")");
+    if (const auto problem = stationBoundaryProblem(*sc, station_.rigidDofs))
+      throw AssemblyError(sWho + ": " + *problem);
     checkModes(*sc, station_.modes, true, sWho);
     units = sc->units;
     nStation_ = static_cast<Eigen::Index>(station_.modes.size());
