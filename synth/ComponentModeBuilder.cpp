@@ -32,8 +32,7 @@ Units unitsOf(const fem::Model& model, const ModeExtractionOptions& o) {
 std::optional<int> interfaceOf(const fem::ConstrainedSystem& a, const ModeExtractionOptions& o) {
   if (o.interfaceGrid) return o.interfaceGrid;
   std::map<int, int> count;
-  for (const fem::Dof& d : a.constrained)
-    ++count[d.grid];
+  for (const fem::Dof& d : a.constrained) ++count[d.grid];
   std::optional<int> clamped;
   for (const auto& [grid, n] : count) {
     if (n != 6) continue;
@@ -63,8 +62,7 @@ double oneNorm(const SparseMatrix& A) {
   double n = 0;
   for (Index j = 0; j < A.outerSize(); ++j) {
     double s = 0;
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
-      s += std::abs(it.value());
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it) s += std::abs(it.value());
     n = std::max(n, s);
   }
   return n;
@@ -103,8 +101,7 @@ MatrixXd rigidBasis(const fem::Model& model, const fem::StructuralMatrices& g,
   }
   if (residual) *residual = worst;
   MatrixXd basis(V.rows(), static_cast<Index>(keep.size()));
-  for (size_t k = 0; k < keep.size(); ++k)
-    basis.col(static_cast<Index>(k)) = V.col(keep[k]);
+  for (size_t k = 0; k < keep.size(); ++k) basis.col(static_cast<Index>(k)) = V.col(keep[k]);
   return basis;
 }
 
@@ -121,8 +118,7 @@ std::string mechanismMessage(const fem::ConstrainedSystem& a, const MatrixXd& ze
   for (Index k = 0; k < std::min<Index>(extra, 3); ++k) {
     const VectorXd v = svd.matrixU().col(k).cwiseAbs();
     std::vector<Index> order(static_cast<size_t>(v.size()));
-    for (Index i = 0; i < v.size(); ++i)
-      order[static_cast<size_t>(i)] = i;
+    for (Index i = 0; i < v.size(); ++i) order[static_cast<size_t>(i)] = i;
     std::partial_sort(order.begin(), order.begin() + std::min<Index>(6, v.size()), order.end(),
                       [&](Index x, Index y) { return v[x] > v[y]; });
     s << "; free motion " << k + 1 << " moves";
@@ -170,8 +166,23 @@ eig::Normalization normalizationOf(const std::string& how, const std::vector<Dof
 
 } // namespace
 
+fem::ConstrainedSystem constrainForModes(const fem::Model& model, const fem::StructuralMatrices& g,
+                                         const ModeExtractionOptions& o) {
+  fem::ConstraintOptions co;
+  co.spcSet = o.spcSet;
+  if (o.interfaceGrid) co.clampedGrids.push_back(*o.interfaceGrid);
+  return fem::applyConstraints(model, g, co);
+}
+
 ComponentModes extractComponentModes(const fem::Model& model, const ModeExtractionOptions& o,
                                      ModeExtractionReport* report) {
+  const fem::StructuralMatrices g = fem::assemble(model);
+  return extractComponentModes(model, g, constrainForModes(model, g, o), o, report);
+}
+
+ComponentModes extractComponentModes(const fem::Model& model, const fem::StructuralMatrices& g,
+                                     const fem::ConstrainedSystem& a,
+                                     const ModeExtractionOptions& o, ModeExtractionReport* report) {
   ModeExtractionReport local;
   ModeExtractionReport& rep = report ? *report : local;
   ComponentModes c;
@@ -180,11 +191,6 @@ ComponentModes extractComponentModes(const fem::Model& model, const ModeExtracti
   c.sourceDeck = model.source;
   c.normalization = o.normalization;
 
-  const fem::StructuralMatrices g = fem::assemble(model);
-  fem::ConstraintOptions co;
-  co.spcSet = o.spcSet;
-  if (o.interfaceGrid) co.clampedGrids.push_back(*o.interfaceGrid);
-  const fem::ConstrainedSystem a = fem::applyConstraints(model, g, co);
   rep.gDofs = g.dofs.size();
   rep.aDofs = static_cast<int>(a.dofs.size());
   rep.autoSpc = static_cast<int>(a.autoSpc.size());

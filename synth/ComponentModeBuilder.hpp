@@ -4,7 +4,9 @@
 // (shapes and mass over every grid's 6 DOFs in basic axes).
 
 #include "eigen/RealModeSolver.hpp"
+#include "fem/ConstrainedSystem.hpp"
 #include "fem/Model.hpp"
+#include "fem/StructuralMatrices.hpp"
 #include "synth/ComponentModes.hpp"
 
 #include <optional>
@@ -41,8 +43,18 @@ struct ModeExtractionReport {
   eig::RealModeResult solve; // the solver's outcome (shapes moved out)
 };
 
+/// The analysis set the modes are solved on: the options' SPC set, plus the interface grid
+/// clamped. Throws fem::DeckError for bad input.
+fem::ConstrainedSystem constrainForModes(const fem::Model& model, const fem::StructuralMatrices& g,
+                                         const ModeExtractionOptions& options);
+
 /// Throws fem::DeckError for bad input, ModeExtractionError for the cases above.
 ComponentModes extractComponentModes(const fem::Model& model, const ModeExtractionOptions& options,
+                                     ModeExtractionReport* report = nullptr);
+/// The same from matrices already assembled (g) and constrained (a = constrainForModes(...)).
+ComponentModes extractComponentModes(const fem::Model& model, const fem::StructuralMatrices& g,
+                                     const fem::ConstrainedSystem& a,
+                                     const ModeExtractionOptions& options,
                                      ModeExtractionReport* report = nullptr);
 
 } // namespace flexdyn::synth

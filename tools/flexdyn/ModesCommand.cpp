@@ -97,11 +97,9 @@ int runModes(const std::vector<std::string>& args) {
   if (!quiet)
     o.progress = [](const std::string& m) { std::cerr << "flexdyn modes: " << m << '\n'; };
 
+  const fem::StructuralMatrices g = fem::assemble(model);
+  const fem::ConstrainedSystem a = synth::constrainForModes(model, g, o);
   if (vm.count("export-matrices")) {
-    fem::ConstraintOptions co;
-    co.spcSet = o.spcSet;
-    if (o.interfaceGrid) co.clampedGrids.push_back(*o.interfaceGrid);
-    const fem::ConstrainedSystem a = fem::applyConstraints(model, fem::assemble(model), co);
     exportMatrices(a, vm["export-matrices"].as<std::string>());
     if (!quiet)
       std::cerr << "flexdyn modes: matrices written to " << vm["export-matrices"].as<std::string>()
@@ -110,7 +108,7 @@ int runModes(const std::vector<std::string>& args) {
   if (!vm.count("out")) return 0;
 
   synth::ModeExtractionReport report;
-  synth::ComponentModes c = synth::extractComponentModes(model, o, &report);
+  synth::ComponentModes c = synth::extractComponentModes(model, g, a, o, &report);
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
 
   const std::filesystem::path out = vm["out"].as<std::string>();
