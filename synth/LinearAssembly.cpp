@@ -1,5 +1,6 @@
 #include "synth/LinearAssembly.hpp"
 
+#include "fem/CrossProductMatrix.hpp"
 #include "synth/ModalInvariants.hpp"
 #include "synth/StationBoundary.hpp"
 
@@ -14,12 +15,6 @@ namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
 
 /// D_r^T M D_r of a component about `point` (used when no modes are retained).
 Matrix6d componentRigidMass(const ComponentModes& c, const Eigen::Vector3d& point) {
@@ -161,7 +156,7 @@ LinearAssembly::LinearAssembly(StationModel station, std::vector<AppendageModel>
       part.h = a.attachPoint;
     }
     Matrix6d T = Matrix6d::Identity(); // y = T [t; theta]: t_h = t + theta x h = t - h~ theta
-    T.topRightCorner<3, 3>() = -skew(part.h);
+    T.topRightCorner<3, 3>() = -fem::skew(part.h);
     part.B.resize(6, nx + nStation_);
     part.B << T * select, P;
 
