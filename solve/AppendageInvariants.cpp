@@ -21,15 +21,17 @@ Eigen::MatrixXd columns(const synth::ComponentModes& c, const std::vector<std::i
   return P;
 }
 
+/// [D Psi]^T M [D Psi]; symmetrised unless M is only some rows of the mass matrix (a part).
 BodyInvariants assemble(const Eigen::MatrixXd& D, const Eigen::MatrixXd& Psi,
-                        const Eigen::SparseMatrix<double>& M, const Eigen::Vector3d& point) {
+                        const Eigen::SparseMatrix<double>& M, const Eigen::Vector3d& point,
+                        bool symmetric = true) {
   const Eigen::Index n = Psi.cols();
   Eigen::MatrixXd G(D.rows(), 6 + n); // [D Psi]
   G << D, Psi;
   BodyInvariants inv;
   inv.point = point;
   inv.Mz = G.transpose() * (M * G);
-  inv.Mz = 0.5 * (inv.Mz + inv.Mz.transpose()).eval();
+  if (symmetric) inv.Mz = 0.5 * (inv.Mz + inv.Mz.transpose()).eval();
   return inv;
 }
 
@@ -62,16 +64,17 @@ BodyInvariants partInvariants(const synth::ComponentModes& c, const Eigen::Vecto
     synth::gridPosition(c, g);
     keep.insert(g);
   }
-  // Mass matrix restricted to the part's DOFs: S M S with S the 0/1 selection.
+  // The part's rows of the mass matrix, every column: S M with S the 0/1 row selection. The
+  // inertial force on the part's DOFs, M(part, :) a, includes the coupling of a consistent mass
+  // to the accelerations across the cut.
   std::vector<Eigen::Triplet<double>> t;
   for (int k = 0; k < c.mass.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(c.mass, k); it; ++it)
-      if (keep.count(c.dofs[static_cast<std::size_t>(it.row())].grid) &&
-          keep.count(c.dofs[static_cast<std::size_t>(it.col())].grid))
+      if (keep.count(c.dofs[static_cast<std::size_t>(it.row())].grid))
         t.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
   Eigen::SparseMatrix<double> Mp(c.mass.rows(), c.mass.cols());
   Mp.setFromTriplets(t.begin(), t.end());
-  return assemble(synth::rigidBodyVectors(c, point), columns(c, modes), Mp, point);
+  return assemble(synth::rigidBodyVectors(c, point), columns(c, modes), Mp, point, false);
 }
 
 Eigen::VectorXd ModalProperties::stiffness() const {

@@ -43,9 +43,10 @@ BodyInvariants bodyInvariants(const synth::ComponentModes& c, const Eigen::Vecto
                               const std::vector<std::int64_t>& modes);
 
 /// Invariants about `point` of the points on `grids` only (the part outboard of a section
-/// cut): the rows and columns of the mass matrix on those grids. Exact for lumped masses; for a
-/// consistent mass matrix the coupling across the cut is left out. Throws std::invalid_argument
-/// for a grid that is not in the component.
+/// cut): [D Psi]^T S M [D Psi] with S selecting the rows of those grids, so that its first six
+/// rows give the inertial wrench of the part, M(part, :) a, exactly for a lumped or a
+/// consistent mass (the coupling across the cut included). Not symmetric for a consistent mass.
+/// Throws std::invalid_argument for a grid that is not in the component.
 BodyInvariants partInvariants(const synth::ComponentModes& c, const Eigen::Vector3d& point,
                               const std::vector<std::int64_t>& modes,
                               const std::vector<std::int64_t>& grids);

@@ -549,7 +549,7 @@ Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv
                                         const double* y) const {
   // Figure 5: -(d/dt p + b x p) and -(d/dt tau + b x tau + a x f), p = Mz z, z' = Z u' + Z' u.
   const Matrix6d Mrr = inv.Mz.topLeftCorner<6, 6>();
-  const auto Lm = inv.Mz.bottomLeftCorner(p.n, 6);
+  const auto Lt = inv.Mz.topRightCorner(6, p.n); // L^T; rows only for a part (partInvariants)
   Vector6d zd = p.W.lazyProduct(udS_.head(S_));
   for (Eigen::Index k = 0; k < p.nh; ++k)
     zd.tail<3>() += p.g.col(k) * udS_[p.hU + k];
@@ -558,8 +558,8 @@ Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv
   Vector6d E = Mrr * zd;
   if (p.n > 0) {
     const Eigen::Map<const Eigen::VectorXd> xid(y + nq_ + p.mU, p.n);
-    mom.noalias() += Lm.transpose() * xid;
-    E.noalias() += Lm.transpose() * udS_.segment(p.mU, p.n);
+    mom.noalias() += Lt * xid;
+    E.noalias() += Lt * udS_.segment(p.mU, p.n);
   }
   const Eigen::Vector3d a = p.z.head<3>(), b = p.z.tail<3>();
   E.head<3>() += b.cross(mom.head<3>());

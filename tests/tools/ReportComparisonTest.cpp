@@ -82,23 +82,21 @@ protected:
     fs::copy_file(src / "data/scenarios/fig14_free_beam_shear.toml", dir_ / "fig14.toml");
     fs::copy_file(src / "data/scenarios/fig18_t_beam.toml", dir_ / "fig18.toml");
     const std::string decks = (src / "data/decks").string();
-    for (const std::string& args :
-         {// Figures 13-14: the synthesis' cantilever half and the lumped 40-element free beam.
-          "modes " + decks +
-              "/fig14_cantilever_half.bdf --out fig14_cantilever_half.h5 "
-              "--component half --nmodes 10 --interface 1 -q",
-          std::string("mesh beam --elements 40 --length 20 --mass 10 --f1 0.5 --free --planar "
-                      "--lumped --out free_beam_40_lumped.bdf"),
-          // Figures 17-18: the 3-D centre member (a free-free station) and the appendage.
-          std::string("mesh t-beam --part centre --out t_beam_centre_3d.bdf"),
-          std::string("modes t_beam_centre_3d.bdf --out t_beam.h5 --component centre "
-                      "--nmodes 16 -q"),
-          "modes " + decks +
-              "/t_beam_appendage.bdf --out t_beam.h5 --component appendage "
-              "--nmodes 4 --interface 100 -q"}) {
-      const Result r = runFlexdyn(args, dir_);
-      ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
-    }
+    ASSERT_NO_FATAL_FAILURE(flexdyn::test::runFlexdynAll(
+        {// Figures 13-14: the synthesis' cantilever half and the lumped 40-element free beam.
+         "modes " + decks +
+             "/fig14_cantilever_half.bdf --out fig14_cantilever_half.h5 "
+             "--component half --nmodes 10 --interface 1 -q",
+         std::string("mesh beam --elements 40 --length 20 --mass 10 --f1 0.5 --free --planar "
+                     "--lumped --out free_beam_40_lumped.bdf"),
+         // Figures 17-18: the 3-D centre member (a free-free station) and the appendage.
+         std::string("mesh t-beam --part centre --out t_beam_centre_3d.bdf"),
+         std::string("modes t_beam_centre_3d.bdf --out t_beam.h5 --component centre "
+                     "--nmodes 16 -q"),
+         "modes " + decks +
+             "/t_beam_appendage.bdf --out t_beam.h5 --component appendage "
+             "--nmodes 4 --interface 100 -q"},
+        dir_));
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;

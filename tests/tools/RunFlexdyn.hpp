@@ -9,6 +9,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace flexdyn::test {
 
@@ -49,6 +50,16 @@ inline RunResult runCommand(const std::string& commandLine, const std::filesyste
 /// `flexdyn ARGS`, run from `dir`.
 inline RunResult runFlexdyn(const std::string& args, const std::filesystem::path& dir) {
   return runCommand(std::string(FLEXDYN_BINARY) + " " + args, dir);
+}
+
+/// `flexdyn ARGS` for each ARGS in turn, from `dir`; the first failure is a fatal test failure
+/// naming the command (call it inside ASSERT_NO_FATAL_FAILURE).
+inline void runFlexdynAll(const std::vector<std::string>& commands,
+                          const std::filesystem::path& dir) {
+  for (const std::string& args : commands) {
+    const RunResult r = runFlexdyn(args, dir);
+    ASSERT_EQ(r.status, 0) << "flexdyn " << args << "\n" << r.err;
+  }
 }
 
 } // namespace flexdyn::test
