@@ -161,8 +161,7 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
       for (Eigen::Index k = 0; k < p.n; ++k)
         Psi.col(k) = c.shapes.col(a.modes[static_cast<std::size_t>(k)]);
       std::array<Eigen::MatrixXd, 3> EP;
-      for (int ax = 0; ax < 3; ++ax)
-        EP[static_cast<std::size_t>(ax)] = crossShapes(c, Psi, ax);
+      for (int ax = 0; ax < 3; ++ax) EP[static_cast<std::size_t>(ax)] = crossShapes(c, Psi, ax);
       for (int ax = 0; ax < 3; ++ax)
         p.gyro.push_back(Psi.transpose() * (c.mass * EP[static_cast<std::size_t>(ax)]));
       for (int ax = 0; ax < 3; ++ax)
@@ -249,10 +248,8 @@ bool CoupledSystem::setUpLowRank() {
   for (Part& p : parts_) {
     if (p.nh == 0) continue;
     Efull_.block(p.wRow, 0, 6, S_) = p.B;
-    for (Eigen::Index k = 0; k < p.nh; ++k)
-      Efull_(p.wRow + 6 + k, p.hU + k) = 1.0;
-    for (Eigen::Index i = 0; i < p.n; ++i)
-      Efull_(p.wRow + 6 + p.nh + i, p.mU + i) = 1.0;
+    for (Eigen::Index k = 0; k < p.nh; ++k) Efull_(p.wRow + 6 + k, p.hU + k) = 1.0;
+    for (Eigen::Index i = 0; i < p.n; ++i) Efull_(p.wRow + 6 + p.nh + i, p.mU + i) = 1.0;
     hingeBlock(p);
     p.Q0 = p.Q;
   }
@@ -386,8 +383,7 @@ void CoupledSystem::addAppendageMass(const Part& p, Eigen::MatrixXd& M) const {
       M(r, i) += v;
       M(i, r) += v;
     }
-    for (Eigen::Index l = 0; l < p.nh; ++l)
-      M(r, p.hU + l) += p.g.col(l).dot(col.tail<3>());
+    for (Eigen::Index l = 0; l < p.nh; ++l) M(r, p.hU + l) += p.g.col(l).dot(col.tail<3>());
     for (Eigen::Index i = 0; i < p.n; ++i) {
       const double v = p.Lm.row(i).tail<3>().dot(p.g.col(k));
       M(r, p.mU + i) += v;
@@ -401,8 +397,7 @@ void CoupledSystem::kinematicsAll(const double* y) {
   C0_ = attitude(y);
   uS_ = Eigen::Map<const Eigen::VectorXd>(u, nu_);
   uS_.head<3>() = C0_.transpose() * Eigen::Vector3d(u[0], u[1], u[2]); // v_S = C_0^T v_o
-  for (Part& p : parts_)
-    kinematics(p, y, uS_.data());
+  for (Part& p : parts_) kinematics(p, y, uS_.data());
 }
 
 EvaluationStatus CoupledSystem::prepare(const double* y, bool allowFrozen) {
@@ -458,11 +453,9 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
       for (Eigen::Index k = 0; k < p.nh; ++k) {
         const Eigen::Vector3d gk = p.g.col(k);
         double fv = gk.dot(wab.tail<3>());
-        for (Eigen::Index j = k + 1; j < p.nh; ++j)
-          fv += gk.cross(p.g.col(j)).dot(tau) * thd[j];
+        for (Eigen::Index j = k + 1; j < p.nh; ++j) fv += gk.cross(p.g.col(j)).dot(tau) * thd[j];
         double dT = -gk.dot(a0.cross(f) + b0.cross(tau));
-        for (Eigen::Index j = 0; j < k; ++j)
-          dT += p.g.col(j).cross(gk).dot(tau) * thd[j];
+        for (Eigen::Index j = 0; j < k; ++j) dT += p.g.col(j).cross(gk).dot(tau) * thd[j];
         rhs_[p.hU + k] -= fv - dT;
         rhs_[p.hU + k] += p.torque[static_cast<std::size_t>(k)](t); // drive on the appendage
       }
@@ -525,23 +518,19 @@ EvaluationStatus CoupledSystem::derivatives(double t, const double* y, double* y
   const EvaluationStatus st = evaluate(t, y);
   if (st != EvaluationStatus::Ok) return st;
   const double* u = y + nq_;
-  for (int i = 0; i < 3; ++i)
-    ydot[i] = u[i];
+  for (int i = 0; i < 3; ++i) ydot[i] = u[i];
   const double qw = y[3], qx = y[4], qy = y[5], qz = y[6];
   const double wx = uS_[3], wy = uS_[4], wz = uS_[5];
   ydot[3] = -0.5 * (qx * wx + qy * wy + qz * wz); // q' = 1/2 q (0, omega): eq. 7 as a quaternion
   ydot[4] = 0.5 * (qw * wx + qy * wz - qz * wy);
   ydot[5] = 0.5 * (qw * wy + qz * wx - qx * wz);
   ydot[6] = 0.5 * (qw * wz + qx * wy - qy * wx);
-  for (Eigen::Index i = 6; i < nu_; ++i)
-    ydot[i + 1] = u[i];
+  for (Eigen::Index i = 6; i < nu_; ++i) ydot[i + 1] = u[i];
   const Eigen::Vector3d vd =
       C0_ * (udS_.head<3>() + uS_.segment<3>(3).cross(uS_.head<3>())); // v_o' in N
   double* ud = ydot + nq_;
-  for (int i = 0; i < 3; ++i)
-    ud[i] = vd[i];
-  for (Eigen::Index i = 3; i < nu_; ++i)
-    ud[i] = udS_[i];
+  for (int i = 0; i < 3; ++i) ud[i] = vd[i];
+  for (Eigen::Index i = 3; i < nu_; ++i) ud[i] = udS_[i];
   return EvaluationStatus::Ok;
 }
 
@@ -551,8 +540,7 @@ Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv
   const Matrix6d Mrr = inv.Mz.topLeftCorner<6, 6>();
   const auto Lt = inv.Mz.topRightCorner(6, p.n); // L^T; rows only for a part (partInvariants)
   Vector6d zd = p.W.lazyProduct(udS_.head(S_));
-  for (Eigen::Index k = 0; k < p.nh; ++k)
-    zd.tail<3>() += p.g.col(k) * udS_[p.hU + k];
+  for (Eigen::Index k = 0; k < p.nh; ++k) zd.tail<3>() += p.g.col(k) * udS_[p.hU + k];
   zd += p.zdv;
   Vector6d mom = Mrr * p.z;
   Vector6d E = Mrr * zd;
@@ -579,42 +567,47 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
   out.modalAcceleration.clear();
   out.modalDisplacement.clear();
   out.sections.clear();
+  out.sectionsModalDisplacement.clear();
   out.hingeTorques.clear();
   for (const Part& p : parts_) {
     const Wrench wA = modalAcceleration(p, p.inv, y.data());
     out.modalAcceleration.push_back({p.A * wA.force, p.A * wA.moment});
 
     // Modal displacement: [F; T] = sum_k L_k (w_k^2 xi_k + g_k w_k xi_k'), appendage axes.
-    Vector6d e = Vector6d::Zero();
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(p.n);
     if (p.n > 0) {
       const Eigen::Map<const Eigen::VectorXd> xi(y.data() + p.mU + 1, p.n);
       const Eigen::Map<const Eigen::VectorXd> xid(y.data() + nq_ + p.mU, p.n);
-      const Eigen::VectorXd c = ((p.K.array() * xi.array() + p.D.array() * xid.array()) /
-                                 p.inv.Mz.diagonal().tail(p.n).array())
-                                    .matrix();
-      e = p.Lm.transpose() * c;
+      c = ((p.K.array() * xi.array() + p.D.array() * xid.array()) /
+           p.inv.Mz.diagonal().tail(p.n).array())
+              .matrix();
     }
+    const Vector6d e = p.Lm.transpose() * c;
     Wrench md{p.A * e.head<3>(), p.A * e.tail<3>()};
     Eigen::VectorXd torques(p.nh);
-    for (Eigen::Index k = 0; k < p.nh; ++k)
-      torques[k] = p.torque[static_cast<std::size_t>(k)](t);
+    for (Eigen::Index k = 0; k < p.nh; ++k) torques[k] = p.torque[static_cast<std::size_t>(k)](t);
     if (p.nh > 0) { // about the hinge axes the drive carries the moment: its reaction, -T_k
       Eigen::MatrixXd U(3, p.nh);
-      for (Eigen::Index k = 0; k < p.nh; ++k)
-        U.col(k) = p.A * p.g.col(k);
+      for (Eigen::Index k = 0; k < p.nh; ++k) U.col(k) = p.A * p.g.col(k);
       const Eigen::MatrixXd Ginv = (U.transpose() * U).inverse();
       md.moment += -U * (Ginv * (U.transpose() * md.moment)) - U * (Ginv * torques);
     }
     out.modalDisplacement.push_back(md);
     out.hingeTorques.push_back(torques);
 
-    std::vector<Wrench> cuts;
+    // Sections: the same two formulas with the outboard part's invariants (its rows of M), the
+    // moment moved to the cut point. Modal displacement: the internal load of each cantilever
+    // mode at the cut, w_k^2 L_k^cut per unit xi_k (zero for the rigid motion).
+    std::vector<Wrench> cuts, cutsMd;
     for (std::size_t k = 0; k < p.cutInv.size(); ++k) {
       Wrench w = modalAcceleration(p, p.cutInv[k], y.data());
-      w.moment -= p.cutPoint[k].cross(w.force); // about the cut point
+      w.moment -= p.cutPoint[k].cross(w.force);
       cuts.push_back(w);
+      const Vector6d ec = p.cutInv[k].Mz.topRightCorner(6, p.n) * c;
+      cutsMd.push_back({ec.head<3>(), ec.tail<3>() - p.cutPoint[k].cross(ec.head<3>())});
     }
     out.sections.push_back(std::move(cuts));
+    out.sectionsModalDisplacement.push_back(std::move(cutsMd));
   }
   out.forces.clear();
   for (const Force& F : forces_) {
@@ -661,8 +654,7 @@ Eigen::Vector3d CoupledSystem::angularMomentum(const Eigen::VectorXd& y, const E
 Eigen::Vector3d CoupledSystem::centreOfMass(const Eigen::VectorXd& y) {
   prepare(y.data(), false);
   Eigen::Vector3d s = firstMoment(Mst_.topLeftCorner<6, 6>());
-  for (const Part& p : parts_)
-    s += p.Mrr(0, 0) * p.h + p.A * firstMoment(p.Mrr);
+  for (const Part& p : parts_) s += p.Mrr(0, 0) * p.h + p.A * firstMoment(p.Mrr);
   return y.head<3>() + C0_ * s / totalMass_;
 }
 

@@ -99,8 +99,9 @@ struct Snapshot {
   std::vector<Wrench> modalAcceleration;     // per appendage, S axes (Figure 5)
   std::vector<Wrench> modalDisplacement;     // per appendage, S axes
   std::vector<std::vector<Wrench>> sections; // per appendage and cut, appendage axes, about the cut
-  std::vector<Wrench> forces;                // each StationForce at t, S axes
-  std::vector<Eigen::VectorXd> hingeTorques; // per appendage
+  std::vector<std::vector<Wrench>> sectionsModalDisplacement; // the same by modal displacement
+  std::vector<Wrench> forces;                                 // each StationForce at t, S axes
+  std::vector<Eigen::VectorXd> hingeTorques;                  // per appendage
 };
 
 class CoupledSystem {

@@ -60,10 +60,10 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
       [&](auto k, auto c) { return snap(k).acceleration[3 + c]; });
   auto modal = [&](const std::string& body, Eigen::Index off, Eigen::Index n) {
     if (n == 0) return;
-    add(per("/states/" + body, "modes"), numbered("mode", n), "", [&, off](auto k, auto c) { return y(k)[off + 1 + c]; });
-    add(per("/states/" + body, "mode_rates"), numbered("mode", n), "1/" + T,
+    add(per("/states/" + body, "modes"), numbered("mode", n), L, [&, off](auto k, auto c) { return y(k)[off + 1 + c]; });
+    add(per("/states/" + body, "mode_rates"), numbered("mode", n), L + "/" + T,
         [&, off](auto k, auto c) { return y(k)[nq + off + c]; });
-    add(per("/accelerations/" + body, "modes"), numbered("mode", n), "1/" + T + "^2",
+    add(per("/accelerations/" + body, "modes"), numbered("mode", n), L + "/" + T + "^2",
         [&, off](auto k, auto c) { return snap(k).acceleration[off + c]; });
   };
   modal(sys.stationName(), 6, sys.stationModeCount());
@@ -90,6 +90,8 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
       const std::string cb = base + "/sections/" + sys.cuts(j)[c].name;
       add(cb + "/force", xyz, F, [&, j, c](auto k, auto i) { return snap(k).sections[j][c].force[i]; });
       add(cb + "/moment", xyz, Mo, [&, j, c](auto k, auto i) { return snap(k).sections[j][c].moment[i]; });
+      add(cb + "/modal_displacement/force", xyz, F, [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].force[i]; });
+      add(cb + "/modal_displacement/moment", xyz, Mo, [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
     }
   }
   for (std::size_t f = 0; f < sys.forceCount(); ++f) {

@@ -171,6 +171,17 @@ TEST_F(ReportComparison, Figure14QuarterSpanShearSynthesisAgainstDirectTransient
   EXPECT_NEAR(mean(vf, n), 0.25, 0.03);
   EXPECT_EQ(*std::max_element(vs.begin(), vs.begin() + n), ps);
   // The mid-span of both models translates rigidly on average: F t^2 / (2 M) at the end.
+  // The report's second method (Figure 13): the shear from the retained modes' displacements,
+  // sum_k w_k^2 xi_k L_k^cut. It starts at zero as the transient's element force does (no
+  // deformation at t = 0), peaks within 5 % and keeps the same RMS level (measured -2.7 %,
+  // 10.6 % of the HHT peak): the difference from either is the full beam's modes above the five.
+  const std::vector<double> vd =
+      column(sim, "/loads/left/sections/quarter_span/modal_displacement/force", 1);
+  EXPECT_EQ(vd[0], 0.0);
+  EXPECT_NEAR(peak(vd, n) / pf, 1.0, 0.05);
+  EXPECT_LT(rmsDifference(vd, vf, n), 0.12 * pf);
+  std::printf("Figure 14, modal displacement: peak %.5f (%+.2f %%), RMS difference %.2f %%\n",
+              peak(vd, n), 100.0 * (peak(vd, n) / pf - 1.0), 100.0 * rmsDifference(vd, vf, n) / pf);
   const std::vector<double> ysim = column(sim, "/states/position", 1);
   const std::vector<double> yfe = column(fe, "/grids/displacement", 1);
   const double rigid = 0.64 * 0.64 / 20.0;

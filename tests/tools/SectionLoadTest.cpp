@@ -115,5 +115,13 @@ TEST(SectionLoad, ConsistentMassCutMatchesTheElementForce) {
   // Measured 0.13 % and 0.02 %; leaving out M(outboard, inboard) gives 4.1 % and 0.8 %.
   EXPECT_LT(maxDifference(v, vFe), 5e-3 * vPeak);
   EXPECT_LT(maxDifference(m, mFe), 5e-3 * mPeak);
+  // By modal displacement (sum_k w_k^2 xi_k L_k^cut, the same rows of M): with every mode kept
+  // the two methods are the same load (measured 0.14 % and 0.02 % from the transient).
+  const std::vector<double> vd =
+      column(sim, "/loads/left/sections/quarter_span/modal_displacement/force", 1);
+  const std::vector<double> md =
+      column(sim, "/loads/left/sections/quarter_span/modal_displacement/moment", 2);
+  EXPECT_LT(maxDifference(vd, vFe), 5e-3 * vPeak);
+  EXPECT_LT(maxDifference(md, mFe), 5e-3 * mPeak);
   fs::remove_all(dir);
 }
