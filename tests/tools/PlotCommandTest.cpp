@@ -144,6 +144,37 @@ TEST_F(PlotCommand, AllWritesPngAndSvgWithUnits) {
   EXPECT_NE(r.err.find("/states/station_modes has no units attribute"), std::string::npos) << r.err;
 }
 
+TEST_F(PlotCommand, SectionLoadsAreDrawnWithBothMethods) {
+  const fs::path file = dir_ / "cut.h5";
+  {
+    Writer w(file);
+    const size_t nt = 50;
+    std::vector<double> t(nt), acc(nt * 3), dis(nt * 3);
+    for (size_t k = 0; k < nt; ++k) {
+      t[k] = 0.01 * static_cast<double>(k);
+      for (size_t c = 0; c < 3; ++c) {
+        acc[3 * k + c] = std::sin(10.0 * t[k] + static_cast<double>(c));
+        dis[3 * k + c] = 0.9 * acc[3 * k + c];
+      }
+    }
+    w.rootAttribute("units_force", "lbf");
+    w.rootAttribute("units_length", "ft");
+    w.dataset("/time", t, {nt}, "s");
+    w.dataset("/loads/left/sections/quarter_span/force", acc, {nt, 3}, "lbf");
+    w.dataset("/loads/left/sections/quarter_span/modal_displacement/force", dis, {nt, 3}, "lbf");
+  }
+  const fs::path out = dir_ / "cut";
+  const Result r = runFlexdyn(
+      "plot " + file.string() + " --what loads --format svg --out " + out.string(), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 3);
+  const std::string svg = slurp(out / "loads_left_section_quarter_span_force_y.svg");
+  EXPECT_NE(svg.find("left section quarter_span force y"), std::string::npos);
+  EXPECT_NE(svg.find("force y [lbf]"), std::string::npos);
+  EXPECT_NE(svg.find("modal acceleration"), std::string::npos);
+  EXPECT_NE(svg.find("modal displacement"), std::string::npos);
+}
+
 TEST_F(PlotCommand, WhatSelectsOneGroupAndFormatOneType) {
   const fs::path file = writeResults();
   const fs::path out = dir_ / "hinges";

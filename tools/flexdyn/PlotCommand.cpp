@@ -1,8 +1,9 @@
 // flexdyn plot RESULTS.h5 [--what ...] [--datasets ...] --out DIR [--format ...]: time
 // histories of a results file as PNG and SVG through gnuplot.
 //
-//   loads     /loads/<J>/{modal_acceleration,modal_displacement}/{force,moment} [nt,3]: one
-//             plot per component with both methods
+//   loads     /loads/<J>/{modal_acceleration,modal_displacement}/{force,moment} [nt,3] and
+//             /loads/<J>/sections/<cut>/[modal_displacement/]{force,moment}: one plot per
+//             component with both methods
 //   attitude  /states/... whose name has "attitude", "quaternion", "euler" or "rate"
 //   hinges    /states/... whose name has "hinge" or "theta"
 //   modes     /states/... whose name has "mode", "modal" or "xi"
@@ -79,46 +80,59 @@ public:
 
   std::vector<Named> figures;
 
-  /// Both load methods on one plot per component. Returns the number of plots added.
+  /// Interaction loads and section loads, both methods on one plot per component. Returns the
+  /// number of plots added.
   size_t loads() {
     const size_t before = figures.size();
+    for (const std::string& J : r_.groups("/loads")) {
+      const std::string base = "/loads/" + J;
+      wrenchPlots(J + " interaction", "loads_" + fileStem(J), base + "/modal_acceleration",
+                  base + "/modal_displacement");
+      for (const std::string& cut : r_.groups(base + "/sections"))
+        wrenchPlots(J + " section " + cut, "loads_" + fileStem(J) + "_section_" + fileStem(cut),
+                    base + "/sections/" + cut, base + "/sections/" + cut + "/modal_displacement");
+    }
+    return figures.size() - before;
+  }
+
+  /// One plot per component of {acceleration, displacement}/{force, moment} [nt,3], the two
+  /// methods as two curves; nothing if neither group has the quantity.
+  void wrenchPlots(const std::string& label, const std::string& stem,
+                   const std::string& byAcceleration, const std::string& byDisplacement) {
     const std::string force = r_.rootAttribute("units_force").value_or(""),
                       length = r_.rootAttribute("units_length").value_or("");
-    for (const std::string& J : r_.groups("/loads"))
-      for (const std::string q : {"force", "moment"}) {
-        std::vector<solve::ResultsSeries> methods;
-        for (const std::string m : {"modal_acceleration", "modal_displacement"}) {
-          const std::string path = "/loads/" + J + "/" + m + "/" + q;
-          if (!r_.hasDataset(path)) continue;
-          solve::ResultsSeries s = r_.read(path);
-          requireTime(s);
-          if (s.dims.size() != 2 || s.dims[1] != 3)
-            throw std::runtime_error(r_.file().string() + ": " + path + ": expected [nt,3]");
-          if (s.units.empty() && !force.empty())
-            s.units = q == "force" ? force : length.empty() ? "" : force + "*" + length;
-          methods.push_back(std::move(s));
-        }
-        if (methods.empty()) continue;
-        for (int c = 0; c < 3; ++c) {
-          const std::string axis(1, static_cast<char>('x' + c));
-          Named f;
-          f.stem = "loads_" + fileStem(J) + "_" + q + "_" + axis;
-          f.plot.title = title_ + ": " + J + " interaction " + q + " " + axis;
-          f.plot.ylabel = q + " " + axis + " " +
-                          unitLabel(methods.front().units, "/loads/" + J + "/*/" + q, noted_);
-          for (const solve::ResultsSeries& s : methods) {
-            PlotCurve curve;
-            curve.title = s.path.find("modal_acceleration") != std::string::npos
-                              ? "modal acceleration"
-                              : "modal displacement";
-            for (size_t i = 0; i < r_.time().size(); ++i)
-              curve.y.push_back(s.values[3 * i + c]);
-            f.plot.curves.push_back(std::move(curve));
-          }
-          add(std::move(f));
-        }
+    for (const std::string q : {"force", "moment"}) {
+      std::vector<std::pair<std::string, solve::ResultsSeries>> methods;
+      for (const auto& [name, group] :
+           {std::pair<std::string, std::string>{"modal acceleration", byAcceleration},
+            {"modal displacement", byDisplacement}}) {
+        const std::string path = group + "/" + q;
+        if (!r_.hasDataset(path)) continue;
+        solve::ResultsSeries s = r_.read(path);
+        requireTime(s);
+        if (s.dims.size() != 2 || s.dims[1] != 3)
+          throw std::runtime_error(r_.file().string() + ": " + path + ": expected [nt,3]");
+        if (s.units.empty() && !force.empty())
+          s.units = q == "force" ? force : length.empty() ? "" : force + "*" + length;
+        methods.emplace_back(name, std::move(s));
       }
-    return figures.size() - before;
+      if (methods.empty()) continue;
+      for (int c = 0; c < 3; ++c) {
+        const std::string axis(1, static_cast<char>('x' + c));
+        Named f;
+        f.stem = stem + "_" + q + "_" + axis;
+        f.plot.title = title_ + ": " + label + " " + q + " " + axis;
+        f.plot.ylabel = q + " " + axis + " " +
+                        unitLabel(methods.front().second.units, byAcceleration + "/" + q, noted_);
+        for (const auto& [name, s] : methods) {
+          PlotCurve curve;
+          curve.title = name;
+          for (size_t i = 0; i < r_.time().size(); ++i) curve.y.push_back(s.values[3 * i + c]);
+          f.plot.curves.push_back(std::move(curve));
+        }
+        add(std::move(f));
+      }
+    }
   }
 
   /// Every /states dataset whose path has one of `keys`; each becomes one or more plots.
@@ -145,8 +159,7 @@ public:
     std::vector<std::uint64_t> trailing(s.dims.begin() + 1, s.dims.end());
     const std::uint64_t stride = [&] {
       std::uint64_t n = 1;
-      for (auto d : trailing)
-        n *= d;
+      for (auto d : trailing) n *= d;
       return n;
     }();
     std::vector<std::pair<std::string, std::uint64_t>> columns; // title, offset in a row
@@ -184,8 +197,7 @@ public:
       std::string suffix;
       if (!select.empty()) {
         suffix = "";
-        for (auto i : select)
-          suffix += "_" + std::to_string(i);
+        for (auto i : select) suffix += "_" + std::to_string(i);
       } else if (columns.size() > kMaxCurves) {
         suffix = "_" + std::to_string(first / kMaxCurves + 1);
       }
@@ -217,8 +229,7 @@ private:
     f.plot.xlabel = timeLabel_;
     f.plot.x = &r_.time();
     std::string stem = f.stem;
-    for (int k = 2; stems_.count(stem); ++k)
-      stem = f.stem + "-" + std::to_string(k);
+    for (int k = 2; stems_.count(stem); ++k) stem = f.stem + "-" + std::to_string(k);
     stems_.insert(stem);
     f.stem = stem;
     figures.push_back(std::move(f));
