@@ -24,6 +24,18 @@ void requireGrid(const ComponentModes& c, std::int64_t grid, const char* role) {
 } // namespace
 
 ModalGain modalGain(const ComponentModes& c, const ModalGainRequest& request) {
+  if (c.boundary == Boundary::Cantilever)
+    throw ParticipationError(
+        "component '" + c.name + "' is a cantilever" +
+        (c.interfaceGrid ? " clamped at grid " + std::to_string(*c.interfaceGrid) : "") +
+        ": the modal gain ranks the elastic modes of a free station (free-free, or constrained "
+        "with rigid-body modes); rank a cantilever by MPF at its clamped grid");
+  if (c.boundary == Boundary::Constrained && c.rigidBodyModes <= 0)
+    throw ParticipationError(
+        "component '" + c.name +
+        "' is constrained without rigid-body modes: its constraints hold it like a clamp, so "
+        "its modes are not a free station's and the modal gain does not rank them; rank it by "
+        "MPF at its interface grid");
   requireGrid(c, request.forcingGrid, "forcing");
   requireGrid(c, request.attachGrid, "attachment");
   if (request.forcing.empty() || request.attach.empty())
@@ -32,11 +44,9 @@ ModalGain modalGain(const ComponentModes& c, const ModalGainRequest& request) {
   ModalGain g;
   g.component = c.name;
   g.request = request;
-  const double fTop = c.frequencyHz.size() ? c.frequencyHz.maxCoeff() : 0.0;
-  for (Eigen::Index i = 0; i < c.shapes.cols(); ++i)
-    if (i >= c.rigidBodyModes && c.frequencyHz[i] > 1e-9 * fTop) g.modes.push_back(i);
+  g.modes = elasticModes(c);
   if (g.modes.empty())
-    throw ParticipationError("component '" + c.name + "' has no flexible modes to rank");
+    throw ParticipationError("component '" + c.name + "' has no elastic modes to rank");
 
   std::vector<Eigen::Index> rowsA, rowsF;
   for (const Direction d : request.attach)

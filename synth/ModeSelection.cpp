@@ -11,8 +11,7 @@ namespace {
 
 std::string joined(const std::vector<std::string>& items) {
   std::string s;
-  for (size_t k = 0; k < items.size(); ++k)
-    s += (k ? "," : "") + items[k];
+  for (size_t k = 0; k < items.size(); ++k) s += (k ? "," : "") + items[k];
   return s;
 }
 
@@ -34,6 +33,37 @@ void requireShare(double v, const char* what) {
     throw ParticipationError(std::string(what) + " must be in (0, 1], got " + number(v));
 }
 
+void requireShares(const Ranking& r, const char* what) {
+  if (r.share.cols() == 0)
+    throw ParticipationError(std::string(what) + " needs a ranking by MPF or modal gain, not by " +
+                             r.measure);
+}
+
+/// A ranking of p's elastic modes with one share column per direction.
+Ranking elasticRanking(const InterfaceParticipation& p, const std::string& measure,
+                       const std::vector<Direction>& directions) {
+  Ranking r;
+  r.measure = measure;
+  r.modes = p.elasticModes;
+  const auto n = static_cast<Eigen::Index>(r.modes.size());
+  r.frequencyHz.resize(n);
+  r.share.resize(n, static_cast<Eigen::Index>(directions.size()));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto i = static_cast<Eigen::Index>(r.modes[static_cast<size_t>(k)]);
+    r.frequencyHz[k] = p.frequencyHz[i];
+    for (size_t j = 0; j < directions.size(); ++j)
+      r.share(k, static_cast<Eigen::Index>(j)) = p.mpf(i, index(directions[j]));
+  }
+  for (const Direction d : directions) r.columns.emplace_back(toString(d));
+  return r;
+}
+
+std::string directionList(const std::vector<Direction>& ds) {
+  std::string s;
+  for (const Direction d : ds) s += (s.empty() ? "" : ", ") + std::string(toString(d));
+  return s;
+}
+
 } // namespace
 
 std::optional<Criterion> criterionFromString(std::string_view s) {
@@ -46,22 +76,43 @@ std::optional<Criterion> criterionFromString(std::string_view s) {
 }
 
 Ranking mpfRanking(const InterfaceParticipation& p, std::vector<Direction> directions) {
-  if (directions.empty()) directions = participatingDirections(p);
+  // Directions whose rigid mass the rigid-body modes carry, leaving the elastic modes none.
+  std::vector<Direction> rigidOnly;
+  for (int j = 0; j < 6; ++j) {
+    const auto d = static_cast<Direction>(j);
+    if (p.rigidTotal[j] > 0 && p.mpf.col(j).sum() - elasticMpf(p, d) > 1e-6 &&
+        elasticMpf(p, d) <= 1e-6)
+      rigidOnly.push_back(d);
+  }
+  std::vector<Direction> refused;
+  if (directions.empty()) {
+    directions = elasticDirections(p);
+    if (directions.empty()) refused = rigidOnly;
+  } else {
+    for (const Direction d : directions)
+      if (std::find(rigidOnly.begin(), rigidOnly.end(), d) != rigidOnly.end()) refused.push_back(d);
+  }
+  if (!refused.empty())
+    throw ParticipationError(
+        "component '" + p.component + "' is " + std::string(toString(p.boundary)) + ": its " +
+        std::to_string(p.modes() - static_cast<Eigen::Index>(p.elasticModes.size())) +
+        " rigid-body modes carry all of its interface mass in " + directionList(refused) +
+        " at grid " + std::to_string(p.interfaceGrid) +
+        ", so MPF does not rank its elastic modes there; rank them by modal gain between a "
+        "forcing and an attachment grid (or by frequency or number)");
   if (directions.empty())
     throw ParticipationError("component '" + p.component +
                              "': no direction has modal participation at grid " +
                              std::to_string(p.interfaceGrid));
-  Ranking r;
-  r.measure = "mpf";
-  r.modes.resize(static_cast<size_t>(p.modes()));
-  std::iota(r.modes.begin(), r.modes.end(), std::int64_t{0});
-  r.frequencyHz = p.frequencyHz;
-  r.share.resize(p.modes(), static_cast<Eigen::Index>(directions.size()));
-  for (size_t k = 0; k < directions.size(); ++k) {
-    r.share.col(static_cast<Eigen::Index>(k)) = p.mpf.col(index(directions[k]));
-    r.columns.emplace_back(toString(directions[k]));
-  }
-  return r;
+  if (p.elasticModes.empty())
+    throw ParticipationError("component '" + p.component + "' has no elastic modes to rank");
+  return elasticRanking(p, "mpf", directions);
+}
+
+Ranking frequencyRanking(const InterfaceParticipation& p) {
+  if (p.elasticModes.empty())
+    throw ParticipationError("component '" + p.component + "' has no elastic modes to select");
+  return elasticRanking(p, "frequency", {});
 }
 
 Ranking gainRanking(const ModalGain& g) {
@@ -102,6 +153,7 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
   switch (q.criterion) {
   case Criterion::Target: {
     requireShare(q.target, "the target");
+    requireShares(r, "a target");
     const Eigen::VectorXd all = r.share.colwise().sum().transpose();
     Eigen::Index worst = 0;
     all.minCoeff(&worst);
@@ -131,6 +183,7 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
   }
   case Criterion::Threshold: {
     requireShare(q.target, "the threshold");
+    requireShares(r, "a threshold");
     const Eigen::VectorXd best = r.share.rowwise().maxCoeff();
     for (Eigen::Index k = 0; k < n; ++k)
       if (best[k] >= q.target) chosen.insert(r.modes[static_cast<size_t>(k)]);
@@ -159,7 +212,7 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
         throw SelectionError("mode " + std::to_string(m + 1) + " is not selectable (modes " +
                              std::to_string(r.modes.front() + 1) + ".." +
                              std::to_string(r.modes.back() + 1) +
-                             (r.measure == "gain" ? ", rigid-body modes excluded)" : ")"));
+                             (r.modes.front() > 0 ? ", rigid-body modes excluded)" : ")"));
       if (!chosen.insert(m).second)
         throw ParticipationError("mode " + std::to_string(m + 1) + " is listed twice");
     }
@@ -178,8 +231,7 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
     std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
       return r.frequencyHz[a] < r.frequencyHz[b];
     });
-    for (int k = 0; k < q.nmodes; ++k)
-      chosen.insert(r.modes[static_cast<size_t>(order[k])]);
+    for (int k = 0; k < q.nmodes; ++k) chosen.insert(r.modes[static_cast<size_t>(order[k])]);
     sel.criterion = "nmodes";
     sel.target = q.nmodes;
     break;
@@ -200,8 +252,7 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
   }
   case Criterion::Fmax: {
     double top = 0;
-    for (const std::int64_t m : sel.modes)
-      top = std::max(top, r.frequencyHz[candidate(r, m)]);
+    for (const std::int64_t m : sel.modes) top = std::max(top, r.frequencyHz[candidate(r, m)]);
     sel.achieved = top;
     break;
   }

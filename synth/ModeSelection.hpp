@@ -2,7 +2,10 @@
 // Mode selection by participation (DESIGN.md "Participation"; report Table 6, Figure 16, and
 // the forcing-frequency rule of the Figure 31-33 discussion). A Ranking gives each candidate
 // mode a share per column that sums to at most 1 over all modes: MPF in chosen directions for
-// a cantilever (Table 2), the modal-gain fraction per grid pair for a free-free component.
+// a cantilever (Table 2), the modal-gain fraction per grid pair for a free-free component or a
+// constrained one with rigid-body modes (a planar station). The candidates are the elastic
+// modes only (elasticModes, Participation.hpp): the leading `rigidBodyModes` are never ranked
+// or selected, whatever the boundary.
 //
 //   mpf / gain   per column, the fewest modes (largest share first) whose cumulative share
 //                reaches the target; the selection is the union over the columns.
@@ -41,18 +44,23 @@ enum class Criterion { Target, Threshold, Fmax, List, NModes };
 std::optional<Criterion> criterionFromString(std::string_view s);
 
 struct Ranking {
-  std::string measure;              // "mpf" | "gain"
-  std::vector<std::int64_t> modes;  // candidates: 0-based columns of shapes, mode order
+  std::string measure;              // "mpf" | "gain" | "frequency"
+  std::vector<std::int64_t> modes;  // candidates (elastic modes): 0-based columns, mode order
   Eigen::VectorXd frequencyHz;      // of the candidates
   Eigen::MatrixXd share;            // candidates x columns
-  std::vector<std::string> columns; // "y", "rz" (mpf); "ry/z" (gain)
+  std::vector<std::string> columns; // "y", "rz" (mpf); "ry/z" (gain); none (frequency)
 };
 
-/// MPF ranking in `directions` (empty: participatingDirections(p)). Every mode is a candidate.
-/// Throws ParticipationError if no direction has participation.
+/// MPF ranking of the elastic modes (p.elasticModes) in `directions` (empty:
+/// elasticDirections(p)). Throws ParticipationError if no direction has participation, or if
+/// the component's rigid-body modes carry all of its interface mass in a direction (free-free,
+/// planar): MPF does not rank its elastic modes there; the modal gain does.
 Ranking mpfRanking(const InterfaceParticipation& p, std::vector<Direction> directions = {});
 
-/// Gain ranking of a free-free component's flexible modes (ModalGain.hpp).
+/// The elastic modes without shares, for the fmax, list and nmodes criteria (any boundary).
+Ranking frequencyRanking(const InterfaceParticipation& p);
+
+/// Gain ranking of a station's elastic modes (ModalGain.hpp).
 Ranking gainRanking(const ModalGain& g);
 
 struct SelectionRequest {
@@ -65,7 +73,8 @@ struct SelectionRequest {
 
 /// Applies the criterion. Throws SelectionError when it cannot be met (target above the share
 /// all candidates reach, no mode above the threshold or below fmax, more modes than the
-/// component has, a listed mode that is not a candidate) and ParticipationError for bad values.
+/// component has, a listed mode that is not a candidate, e.g. a rigid-body mode) and
+/// ParticipationError for bad values or a target or threshold on a ranking without shares.
 /// Selection::criterion is "<criterion> <measure> <columns>", e.g. "mpf y,rz",
 /// "threshold mpf y", "fmax", "gain ry/z,y/z".
 Selection selectModes(const Ranking& ranking, const SelectionRequest& request);

@@ -30,11 +30,9 @@ std::vector<Direction> parseDirections(std::string_view list) {
     std::transform(item.begin(), item.end(), item.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     if (item == "all" || item == "translations")
-      for (int j = 0; j < 3; ++j)
-        addUnique(out, static_cast<Direction>(j));
+      for (int j = 0; j < 3; ++j) addUnique(out, static_cast<Direction>(j));
     if (item == "all" || item == "rotations")
-      for (int j = 3; j < 6; ++j)
-        addUnique(out, static_cast<Direction>(j));
+      for (int j = 3; j < 6; ++j) addUnique(out, static_cast<Direction>(j));
     if (item != "all" && item != "translations" && item != "rotations") {
       const auto it = std::find(kDirectionNames.begin(), kDirectionNames.end(), item);
       if (it == kDirectionNames.end())
@@ -50,15 +48,13 @@ std::vector<Direction> parseDirections(std::string_view list) {
 double InterfaceParticipation::effectiveMassOf(const std::vector<std::int64_t>& modes,
                                                Direction d) const {
   double s = 0;
-  for (const std::int64_t i : modes)
-    s += effectiveMass(i, index(d));
+  for (const std::int64_t i : modes) s += effectiveMass(i, index(d));
   return s;
 }
 
 double InterfaceParticipation::mpfOf(const std::vector<std::int64_t>& modes, Direction d) const {
   double s = 0;
-  for (const std::int64_t i : modes)
-    s += mpf(i, index(d));
+  for (const std::int64_t i : modes) s += mpf(i, index(d));
   return s;
 }
 
@@ -76,6 +72,14 @@ Participation InterfaceParticipation::toSchema() const {
   return p;
 }
 
+std::vector<std::int64_t> elasticModes(const ComponentModes& c) {
+  const double fTop = c.frequencyHz.size() ? c.frequencyHz.maxCoeff() : 0.0;
+  std::vector<std::int64_t> out;
+  for (Eigen::Index i = std::max(0, c.rigidBodyModes); i < c.shapes.cols(); ++i)
+    if (i < c.frequencyHz.size() && c.frequencyHz[i] > 1e-9 * fTop) out.push_back(i);
+  return out;
+}
+
 InterfaceParticipation interfaceParticipation(const ComponentModes& c, std::int64_t interfaceGrid) {
   if (std::find(c.nodes.id.begin(), c.nodes.id.end(), interfaceGrid) == c.nodes.id.end())
     throw ParticipationError("grid " + std::to_string(interfaceGrid) + " is not in component '" +
@@ -90,6 +94,8 @@ InterfaceParticipation interfaceParticipation(const ComponentModes& c, std::int6
   InterfaceParticipation p;
   p.component = c.name;
   p.interfaceGrid = interfaceGrid;
+  p.boundary = c.boundary;
+  p.elasticModes = elasticModes(c);
   p.point = gridPosition(c, interfaceGrid);
   const ModalInvariants inv = modalInvariants(c, p.point);
   p.rigidMass = inv.rigidMass;
@@ -148,6 +154,18 @@ std::vector<Direction> participatingDirections(const InterfaceParticipation& p) 
   std::vector<Direction> out;
   for (int j = 0; j < 6; ++j)
     if (p.rigidTotal[j] > 0 && p.mpf.col(j).sum() > 1e-6) out.push_back(static_cast<Direction>(j));
+  return out;
+}
+
+double elasticMpf(const InterfaceParticipation& p, Direction d) {
+  return p.mpfOf(p.elasticModes, d);
+}
+
+std::vector<Direction> elasticDirections(const InterfaceParticipation& p) {
+  std::vector<Direction> out;
+  for (int j = 0; j < 6; ++j)
+    if (p.rigidTotal[j] > 0 && elasticMpf(p, static_cast<Direction>(j)) > 1e-6)
+      out.push_back(static_cast<Direction>(j));
   return out;
 }
 

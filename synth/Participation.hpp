@@ -50,9 +50,18 @@ using MatrixX6 = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 using MatrixX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
+/// The modes that may be ranked and selected: every stored mode but the component's rigid-body
+/// modes, which are the leading `rigidBodyModes` (6 for a free-free component, 0..6 for a
+/// constrained one, e.g. 3 for a planar deck, 0 for a cantilever) and any mode at zero frequency
+/// (<= 1e-9 of the highest). 0-based columns of `shapes`, in mode order. The rigid coordinates
+/// of the station carry the rigid-body motions; a scenario never keeps those modes.
+std::vector<std::int64_t> elasticModes(const ComponentModes& c);
+
 /// Participation of every stored mode about one interface grid (rows in mode order).
 struct InterfaceParticipation {
   std::string component;
+  Boundary boundary = Boundary::FreeFree;
+  std::vector<std::int64_t> elasticModes; // the rankable modes (elasticModes of the component)
   std::int64_t interfaceGrid = 0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero(); // position of the interface grid, basic
   Matrix6 rigidMass = Matrix6::Zero();             // M_rr about r
@@ -91,7 +100,15 @@ InterfaceParticipation interfaceParticipation(const ComponentModes& c, std::int6
 double betaL(const InterfaceParticipation& p, Eigen::Index mode, Direction force, Direction moment);
 
 /// Directions in which the component has rigid mass and its modes together reach an MPF above
-/// 1e-6 (a planar model's out-of-plane columns are empty): the default for selection.
+/// 1e-6 (a planar model's out-of-plane columns are empty): the columns shown in a table.
 std::vector<Direction> participatingDirections(const InterfaceParticipation& p);
+
+/// Sum of MPF in `d` over the elastic modes (p.elasticModes).
+double elasticMpf(const InterfaceParticipation& p, Direction d);
+
+/// Directions in which the component has rigid mass and its elastic modes together reach an MPF
+/// above 1e-6: the default for an MPF ranking. Empty for a free-free component, and for a planar
+/// one, whose rigid-body modes carry all of its interface mass.
+std::vector<Direction> elasticDirections(const InterfaceParticipation& p);
 
 } // namespace flexdyn::synth

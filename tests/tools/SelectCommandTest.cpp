@@ -54,6 +54,15 @@ protected:
     return synth::ModalDatabase::open(db_).readComponent(name);
   }
 
+  /// The fixture's planar free beam as `flexdyn modes` stores it, as component 'deck':
+  /// constrained (SPC 345 at every grid), its 3 rigid-body modes (tx, ty, rz) first.
+  void addConstrainedDeck() {
+    synth::ComponentModes c = read("station");
+    c.name = "deck";
+    c.boundary = synth::Boundary::Constrained;
+    synth::ModalDatabase::open(db_).writeComponent(c);
+  }
+
   /// Non-zero exit, one line "flexdyn: error: ..." matching `pattern`, database untouched.
   void expectError(const std::string& args, const std::string& pattern) {
     const std::string before = slurp(db_);
@@ -180,4 +189,77 @@ TEST_F(SelectCommand, FromTheModesCommandWithUnitTipNormalisation) {
   }
   EXPECT_NE(slurp(dir_ / "select.txt").find("residual (rigid) 0.40395"), std::string::npos)
       << slurp(dir_ / "select.txt");
+}
+
+// A constrained (planar) station has rigid-body modes and free elastic modes like a free-free
+// one restricted to its plane: the modal gain ranks it, and it picks what the same beam labelled
+// free-free picks.
+TEST_F(SelectCommand, ConstrainedStationGainRanking) {
+  addConstrainedDeck();
+  const std::string gain = " --forcing 11 --attach 1 --forcing-directions y --attach-directions "
+                           "y,rz --target 0.9";
+  const Result r = run("--component deck" + gain);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("modal gain of 'deck'"), std::string::npos) << r.out;
+  ASSERT_EQ(run("--component station" + gain).status, 0);
+  const synth::ComponentModes c = read("deck"), f = read("station");
+  ASSERT_TRUE(c.selection && f.selection);
+  EXPECT_EQ(c.selection->criterion, "gain y/y,rz/y");
+  EXPECT_GE(c.selection->achieved, 0.9);
+  EXPECT_EQ(c.selection->modes, f.selection->modes);
+  EXPECT_GE(c.selection->modes.front(), 3);
+}
+
+// The rigid-body modes of a constrained component are never ranked or selected.
+TEST_F(SelectCommand, ConstrainedStationNeverSelectsRigidBodyModes) {
+  addConstrainedDeck();
+  struct Case {
+    std::string args;
+    Modes modes;
+  };
+  const Case cases[] = {
+      {"--fmax 40", {3, 4, 5, 6}}, // 0, 0, 0 (rigid), 12.7, 17.9 (axial), 35.1, 35.9 (axial) Hz
+      {"--nmodes 2", {3, 4}},
+      {"--modes 4,6", {3, 5}},
+  };
+  for (const Case& k : cases) {
+    const Result r = run("--component deck --interface 1 " + k.args);
+    ASSERT_EQ(r.status, 0) << k.args << ": " << r.err;
+    const synth::ComponentModes c = read("deck");
+    ASSERT_TRUE(c.selection) << k.args;
+    EXPECT_EQ(c.selection->modes, k.modes) << k.args;
+  }
+  expectError("--component deck --interface 1 --modes 1,4",
+              ".*mode 1 is not selectable \\(modes 4\\.\\.16, rigid-body modes excluded\\)");
+  // ty carries all of the y mass: MPF does not rank the elastic modes.
+  expectError("--component deck --interface 1 --target 0.9 --directions y",
+              ".*component 'deck' is constrained: its 3 rigid-body modes carry .*y");
+  expectError("--component deck --interface 1 --threshold 0.01",
+              ".*component 'deck' is constrained: its 3 rigid-body modes carry");
+  // A cantilever has no rigid-body modes: the modal gain of a free station does not apply.
+  expectError("--component beam --forcing 41 --attach 1", ".*component 'beam' is a cantilever");
+}
+
+// The users' pipeline for a planar station: mesh, modes (constrained, 3 rigid-body modes), select
+// by modal gain; the same modes as the fixture's free-free-labelled copy of the same beam.
+TEST_F(SelectCommand, PlanarStationFromTheModesCommand) {
+  const fs::path db = dir_ / "planar.h5";
+  ASSERT_NO_FATAL_FAILURE(flexdyn::test::runFlexdynAll(
+      {"mesh beam --free --planar --elements 20 --out planar.bdf",
+       "modes planar.bdf --out " + db.string() + " --component deck --nmodes 16 -q",
+       "select " + db.string() +
+           " --component deck --forcing 11 --attach 1 --forcing-directions y "
+           "--attach-directions y --target 0.9"},
+      dir_));
+  ASSERT_EQ(run("--component station --forcing 11 --attach 1 --forcing-directions y "
+                "--attach-directions y --target 0.9")
+                .status,
+            0);
+  const synth::ComponentModes c = synth::ModalDatabase::open(db).readComponent("deck");
+  EXPECT_EQ(c.boundary, synth::Boundary::Constrained);
+  EXPECT_EQ(c.rigidBodyModes, 3);
+  ASSERT_TRUE(c.selection);
+  EXPECT_EQ(c.selection->criterion, "gain y/y");
+  EXPECT_EQ(c.selection->modes, read("station").selection->modes);
+  EXPECT_GE(c.selection->modes.front(), 3);
 }

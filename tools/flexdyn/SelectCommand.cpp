@@ -38,28 +38,9 @@ std::vector<std::int64_t> parseModeList(const std::string& text) {
   return modes;
 }
 
-/// Drops a free-free component's rigid-body modes from a ranking: the station's rigid
-/// coordinates carry them.
-synth::Ranking flexibleOnly(const synth::Ranking& r, int rigidBodyModes) {
-  synth::Ranking f = r;
-  std::vector<Eigen::Index> keep;
-  for (size_t k = 0; k < r.modes.size(); ++k)
-    if (r.modes[k] >= rigidBodyModes) keep.push_back(static_cast<Eigen::Index>(k));
-  f.modes.clear();
-  f.frequencyHz.resize(static_cast<Eigen::Index>(keep.size()));
-  f.share.resize(static_cast<Eigen::Index>(keep.size()), r.share.cols());
-  for (size_t k = 0; k < keep.size(); ++k) {
-    f.modes.push_back(r.modes[static_cast<size_t>(keep[k])]);
-    f.frequencyHz[static_cast<Eigen::Index>(k)] = r.frequencyHz[keep[k]];
-    f.share.row(static_cast<Eigen::Index>(k)) = r.share.row(keep[k]);
-  }
-  return f;
-}
-
 std::string componentList(const synth::ModalDatabase& db) {
   std::string s;
-  for (const std::string& n : db.listComponents())
-    s += (s.empty() ? "" : ", ") + n;
+  for (const std::string& n : db.listComponents()) s += (s.empty() ? "" : ", ") + n;
   return s.empty() ? "none" : s;
 }
 
@@ -71,7 +52,7 @@ int runSelect(const std::vector<std::string>& args) {
       "component", po::value<std::string>()->required(), "component name")(
       "interface", po::value<std::int64_t>(),
       "interface grid r of the participation (a cantilever: its clamped grid, the default; "
-      "free-free: default --attach)")(
+      "free-free or constrained: default --attach)")(
       "criterion", po::value<std::string>(),
       "mpf | gain | threshold | fmax | list | nmodes (default: from the option given)")(
       "target", po::value<double>(), "mpf/gain: cumulative share to reach in every direction")(
@@ -81,12 +62,13 @@ int runSelect(const std::vector<std::string>& args) {
       "nmodes", po::value<int>(), "keep the lowest N modes")(
       "directions", po::value<std::string>(),
       "MPF directions, e.g. y,rz (x y z rx ry rz, all; default: every participating one)")(
-      "forcing", po::value<std::int64_t>(), "free-free: grid where the load is applied")(
-      "attach", po::value<std::int64_t>(), "free-free: grid where the appendage is attached")(
+      "forcing", po::value<std::int64_t>(),
+      "station (free-free, or constrained with rigid-body modes): grid where the load is applied")(
+      "attach", po::value<std::int64_t>(), "station: grid where the appendage is attached")(
       "forcing-directions", po::value<std::string>()->default_value("x,y,z"),
-      "free-free: load directions at --forcing")(
+      "station: load directions at --forcing")(
       "attach-directions", po::value<std::string>()->default_value("all"),
-      "free-free: deflection and slope directions at --attach");
+      "station: deflection and slope directions at --attach");
   po::positional_options_description pos;
   pos.add("db", 1);
   po::variables_map vm;
@@ -156,14 +138,9 @@ int runSelect(const std::vector<std::string>& args) {
   synth::ComponentModes c = db.readComponent(name);
 
   try {
-    const bool freeFree = c.boundary == synth::Boundary::FreeFree;
     const bool gain = vm.count("forcing") || vm.count("attach") || criterion == "gain";
     if (gain && !(vm.count("forcing") && vm.count("attach")))
       throw UsageError{"the modal-gain ranking needs both --forcing GRID and --attach GRID"};
-    if (gain && !freeFree)
-      throw synth::ParticipationError("--forcing/--attach rank free-free modes; component '" +
-                                      name + "' is " + std::string(synth::toString(c.boundary)) +
-                                      ": rank it by MPF at --interface");
     std::int64_t grid = 0;
     if (vm.count("interface")) {
       grid = vm["interface"].as<std::int64_t>();
@@ -195,15 +172,11 @@ int runSelect(const std::vector<std::string>& args) {
       printGainTable(std::cout, mg, &sel);
       std::cout << '\n';
     } else {
-      if (freeFree && (*kind == synth::Criterion::Target || *kind == synth::Criterion::Threshold))
-        throw synth::ParticipationError(
-            "component '" + name +
-            "' is free-free: its rigid-body modes carry all its interface mass; rank its "
-            "flexible modes by modal gain with --forcing GRID --attach GRID (or use --fmax, "
-            "--nmodes, --modes)");
-      synth::Ranking r = synth::mpfRanking(p, dirs);
-      if (freeFree) r = flexibleOnly(r, c.rigidBodyModes);
-      sel = synth::selectModes(r, request);
+      // Elastic modes only, for every boundary (the library drops the rigid-body modes).
+      const bool byShare =
+          *kind == synth::Criterion::Target || *kind == synth::Criterion::Threshold;
+      sel = synth::selectModes(byShare ? synth::mpfRanking(p, dirs) : synth::frequencyRanking(p),
+                               request);
     }
     printParticipationTable(std::cout, p, shown, c.units, &sel);
 
