@@ -248,8 +248,7 @@ LoadSpec readLoad(TableReader& t, const std::vector<AppendageSpec>& appendages) 
   l.point = t.optionalVector3("point");
   if (auto name = t.optionalString("appendage")) {
     bool found = false;
-    for (const AppendageSpec& a : appendages)
-      found = found || a.name == *name;
+    for (const AppendageSpec& a : appendages) found = found || a.name == *name;
     if (!found) t.fail("appendage", "no appendage named '" + *name + "'");
     if (!grid) t.fail("appendage", "a load on an appendage needs one of its grids (grid = ...)");
     l.appendage = *name;
@@ -300,8 +299,7 @@ std::shared_ptr<const synth::ComponentModes> readComponent(Databases& dbs, const
   const synth::ModalDatabase& db = dbs.get(r, s);
   if (!db.hasComponent(r.component)) {
     std::string names;
-    for (const std::string& n : db.listComponents())
-      names += (names.empty() ? "" : ", ") + n;
+    for (const std::string& n : db.listComponents()) names += (names.empty() ? "" : ", ") + n;
     throw ScenarioError(r.componentAt, r.section + ".component",
                         "no component '" + r.component + "' in " + r.database.string() +
                             " (it has: " + (names.empty() ? "none" : names) + ")");
@@ -315,13 +313,9 @@ std::shared_ptr<const synth::ComponentModes> readComponent(Databases& dbs, const
 
 /// 0-based modes of a component for a mode choice; rigid-body modes are never elastic
 /// coordinates (a free-free station's "all" and "selected" leave them out).
-std::vector<std::int64_t> resolveModes(const ComponentRef& r, const synth::ComponentModes& c,
-                                       bool freeFree) {
+std::vector<std::int64_t> resolveModes(const ComponentRef& r, const synth::ComponentModes& c) {
   const auto n = static_cast<std::int64_t>(c.shapes.cols());
-  const double fTop = c.frequencyHz.size() ? c.frequencyHz.cwiseAbs().maxCoeff() : 0.0;
-  auto isRigid = [&](std::int64_t m) {
-    return (freeFree && m < c.rigidBodyModes) || !(c.frequencyHz[m] > 1e-6 * fTop);
-  };
+  auto isRigid = [&](std::int64_t m) { return !synth::isElasticMode(c, m); };
   const std::string key = r.section + ".modes";
   std::vector<std::int64_t> out;
   switch (r.modes.kind) {
@@ -432,7 +426,7 @@ Structure buildStructure(const Scenario& s) {
     station.component = readComponent(dbs, r, s);
     if (const auto problem = synth::stationBoundaryProblem(*station.component, station.rigidDofs))
       throw ScenarioError(r.componentAt, r.section + ".component", *problem);
-    station.modes = resolveModes(r, *station.component, true);
+    station.modes = resolveModes(r, *station.component);
   } else {
     station.rigid = *s.station.rigid;
   }
@@ -449,7 +443,7 @@ Structure buildStructure(const Scenario& s) {
                           "component " + a.ref.component + " has " +
                               std::string(synth::toString(m.component->boundary)) +
                               " modes; an appendage needs cantilever modes with an interface grid");
-    m.modes = resolveModes(a.ref, *m.component, false);
+    m.modes = resolveModes(a.ref, *m.component);
     const std::string attachKey = a.ref.section + (a.attachGrid ? ".attach_grid" : ".attach_point");
     if (a.attachGrid) {
       if (!flexibleStation)
@@ -484,8 +478,7 @@ Structure buildStructure(const Scenario& s) {
     const std::string key = l.grid ? "load.grid" : "load.point";
     if (!l.appendage.empty()) {
       std::size_t j = 0;
-      while (s.appendages[j].name != l.appendage)
-        ++j;
+      while (s.appendages[j].name != l.appendage) ++j;
       if (!hasGrid(*assembly->appendage(j).component, *l.grid))
         throw ScenarioError(l.gridAt, key,
                             "grid " + std::to_string(*l.grid) + " is not in appendage " +

@@ -2,6 +2,7 @@
 
 #include "fem/RigidBodyModes.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -25,13 +26,18 @@ std::optional<Boundary> boundaryFromString(std::string_view s) {
   return std::nullopt;
 }
 
+bool isElasticMode(const ComponentModes& c, std::int64_t m) {
+  if (m < std::max(0, c.rigidBodyModes) || m >= c.frequencyHz.size()) return false;
+  const double fTop = c.frequencyHz.cwiseAbs().maxCoeff();
+  return c.frequencyHz[m] > 1e-9 * fTop;
+}
+
 Eigen::MatrixXd rigidBodyVectors(const std::vector<Dof>& dofs, const Nodes& nodes,
                                  const Eigen::Vector3d& point) {
   if (nodes.xyz.rows() != static_cast<Eigen::Index>(nodes.id.size()))
     throw std::invalid_argument("rigidBodyVectors: nodes.id and nodes.xyz differ in length");
   std::unordered_map<std::int64_t, Eigen::Index> row;
-  for (std::size_t i = 0; i < nodes.id.size(); ++i)
-    row[nodes.id[i]] = static_cast<Eigen::Index>(i);
+  for (std::size_t i = 0; i < nodes.id.size(); ++i) row[nodes.id[i]] = static_cast<Eigen::Index>(i);
   const auto n = static_cast<Eigen::Index>(dofs.size());
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, 6);
   for (Eigen::Index k = 0; k < n; ++k) {

@@ -95,16 +95,22 @@ struct ComponentModes {
   Provenance provenance;
 };
 
-/// Mass, CG and inertia about the CG of the mass matrix M over `dofs` (translations and
-/// rotations in basic axes, grids located by `nodes`). With D the rigid-body modes about the
-/// basic origin (u = t + theta x r), M_rr = D^T M D = [m I, -m S(c); m S(c), I_o], where S is
-/// the cross-product matrix; then I_cg = I_o - m (|c|^2 I - c c^T) (parallel axes).
-/// Throws std::invalid_argument if sizes disagree, a DOF's grid is unknown, or the mass is <= 0.
+/// Whether stored mode m (0-based) is elastic: not one of the leading `rigidBodyModes` (6 for a
+/// free-free component, 0..6 for a constrained one, 0 for a cantilever) and not at zero
+/// frequency (<= 1e-9 of the highest). Rigid coordinates carry the rigid-body motions; no
+/// ranking, selection or scenario keeps those modes.
+bool isElasticMode(const ComponentModes& c, std::int64_t m);
+
 /// Rigid-body vectors about `point` over `dofs` (basic axes): columns tx ty tz rx ry rz,
 /// u = t + theta x (x - point). Throws std::invalid_argument for an unknown grid or component.
 Eigen::MatrixXd rigidBodyVectors(const std::vector<Dof>& dofs, const Nodes& nodes,
                                  const Eigen::Vector3d& point);
 
+/// Mass, CG and inertia about the CG of the mass matrix M over `dofs` (translations and
+/// rotations in basic axes, grids located by `nodes`). With D the rigid-body modes about the
+/// basic origin (u = t + theta x r), M_rr = D^T M D = [m I, -m S(c); m S(c), I_o], where S is
+/// the cross-product matrix; then I_cg = I_o - m (|c|^2 I - c c^T) (parallel axes).
+/// Throws std::invalid_argument if sizes disagree, a DOF's grid is unknown, or the mass is <= 0.
 RigidProperties rigidBodyProperties(const Eigen::SparseMatrix<double>& M,
                                     const std::vector<Dof>& dofs, const Nodes& nodes);
 

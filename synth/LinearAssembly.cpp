@@ -23,9 +23,8 @@ Matrix6d componentRigidMass(const ComponentModes& c, const Eigen::Vector3d& poin
 }
 
 /// Every mode index is a stored, elastic mode, listed once.
-void checkModes(const ComponentModes& c, const std::vector<std::int64_t>& modes, bool freeFree,
+void checkModes(const ComponentModes& c, const std::vector<std::int64_t>& modes,
                 const std::string& who) {
-  const double fTop = c.frequencyHz.size() ? c.frequencyHz.cwiseAbs().maxCoeff() : 0.0;
   std::set<std::int64_t> seen;
   for (std::int64_t m : modes) {
     if (m < 0 || m >= c.shapes.cols())
@@ -33,8 +32,7 @@ void checkModes(const ComponentModes& c, const std::vector<std::int64_t>& modes,
                           std::to_string(c.shapes.cols()) + " modes of component " + c.name);
     if (!seen.insert(m).second)
       throw AssemblyError(who + ": mode " + std::to_string(m + 1) + " is listed twice");
-    const bool rigid = (freeFree && m < c.rigidBodyModes) || !(c.frequencyHz[m] > 1e-6 * fTop);
-    if (rigid)
+    if (!isElasticMode(c, m))
       throw AssemblyError(who + ": mode " + std::to_string(m + 1) + " of component " + c.name +
                           " is a rigid-body (zero-frequency) mode; the station's rigid "
                           "coordinates carry those motions");
@@ -87,8 +85,7 @@ LinearAssembly::LinearAssembly(StationModel station, std::vector<AppendageModel>
     if (station_.rigidDofs[static_cast<std::size_t>(a)]) rigidAxes_.push_back(a);
   const auto nx = static_cast<Eigen::Index>(rigidAxes_.size());
   Eigen::MatrixXd select = Eigen::MatrixXd::Zero(6, nx); // retained rigid columns of [t; theta]
-  for (Eigen::Index k = 0; k < nx; ++k)
-    select(rigidAxes_[static_cast<std::size_t>(k)], k) = 1.0;
+  for (Eigen::Index k = 0; k < nx; ++k) select(rigidAxes_[static_cast<std::size_t>(k)], k) = 1.0;
 
   // Station: rigid mass about O_B, and its elastic modes (eq. 13).
   const ComponentModes* sc = station_.component.get();
@@ -99,7 +96,7 @@ LinearAssembly::LinearAssembly(StationModel station, std::vector<AppendageModel>
   if (sc) {
     if (const auto problem = stationBoundaryProblem(*sc, station_.rigidDofs))
       throw AssemblyError(sWho + ": " + *problem);
-    checkModes(*sc, station_.modes, true, sWho);
+    checkModes(*sc, station_.modes, sWho);
     units = sc->units;
     nStation_ = static_cast<Eigen::Index>(station_.modes.size());
     if (nStation_ > 0) {
@@ -137,7 +134,7 @@ LinearAssembly::LinearAssembly(StationModel station, std::vector<AppendageModel>
                           "), the station's are (" + units->length + ", " + units->mass + ", " +
                           units->time + ", " + units->force + ")");
     units = c.units;
-    checkModes(c, a.modes, false, who);
+    checkModes(c, a.modes, who);
     checkRotation(a.orientation, who);
 
     Part part;

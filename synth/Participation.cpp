@@ -73,10 +73,9 @@ Participation InterfaceParticipation::toSchema() const {
 }
 
 std::vector<std::int64_t> elasticModes(const ComponentModes& c) {
-  const double fTop = c.frequencyHz.size() ? c.frequencyHz.maxCoeff() : 0.0;
   std::vector<std::int64_t> out;
-  for (Eigen::Index i = std::max(0, c.rigidBodyModes); i < c.shapes.cols(); ++i)
-    if (i < c.frequencyHz.size() && c.frequencyHz[i] > 1e-9 * fTop) out.push_back(i);
+  for (Eigen::Index i = 0; i < c.shapes.cols(); ++i)
+    if (isElasticMode(c, i)) out.push_back(i);
   return out;
 }
 

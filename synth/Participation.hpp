@@ -50,11 +50,8 @@ using MatrixX6 = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 using MatrixX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-/// The modes that may be ranked and selected: every stored mode but the component's rigid-body
-/// modes, which are the leading `rigidBodyModes` (6 for a free-free component, 0..6 for a
-/// constrained one, e.g. 3 for a planar deck, 0 for a cantilever) and any mode at zero frequency
-/// (<= 1e-9 of the highest). 0-based columns of `shapes`, in mode order. The rigid coordinates
-/// of the station carry the rigid-body motions; a scenario never keeps those modes.
+/// The modes that may be ranked and selected (isElasticMode, synth/ComponentModes.hpp): 0-based
+/// columns of `shapes`, in mode order.
 std::vector<std::int64_t> elasticModes(const ComponentModes& c);
 
 /// Participation of every stored mode about one interface grid (rows in mode order).
