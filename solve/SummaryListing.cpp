@@ -23,8 +23,8 @@ std::string row(const std::string& label, const Eigen::VectorXd& v) {
 
 } // namespace
 
-void writeSummaryListing(std::ostream& out, const SimulationSetup& setup,
-                         const SimulationResult& r, double interval) {
+void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const SimulationResult& r,
+                         double interval) {
   const CoupledSystem& sys = *setup.system;
   const synth::Units& u = setup.units;
   const double dt = r.time.size() > 1 ? r.time[1] - r.time[0] : 1.0;
@@ -36,7 +36,8 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup,
     if (k > 0 && std::abs(t - interval * std::round(t / interval)) > 0.5 * dt) continue;
     const Eigen::VectorXd& y = r.states[k];
     const Snapshot& s = r.snapshots[k];
-    out << "\n" << std::string(100, '=') << "\n TIME = " << fmt("%.4f", t) << " " << u.time
+    out << "\n"
+        << std::string(100, '=') << "\n TIME = " << fmt("%.4f", t) << " " << u.time
         << "\n\n ATTITUDE INFORMATION\n";
     const Eigen::Matrix3d C = CoupledSystem::attitude(y.data());
     Eigen::VectorXd e(3);
@@ -54,8 +55,8 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup,
         out << row(sys.appendageName(j) + " HINGE RATE",
                    y.segment(nq + sys.hingeOffset(j), sys.hingeCount(j)) * deg);
     out << "\n INERTIAL\n"
-        << row("POSITION (" + u.length + ")", y.head<3>())
-        << row("VELOCITY", y.segment<3>(nq)) << row("ACC", s.acceleration.head<3>());
+        << row("POSITION (" + u.length + ")", y.head<3>()) << row("VELOCITY", y.segment<3>(nq))
+        << row("ACC", s.acceleration.head<3>());
     out << "\n MODAL RESPONSE            MODE             ETA          ETADOT         ETADDOT\n";
     auto modes = [&](const std::string& who, Eigen::Index off, Eigen::Index n) {
       for (Eigen::Index i = 0; i < n; ++i) {
@@ -79,6 +80,17 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup,
           << row(n + " FORCE (MD)", s.modalDisplacement[j].force)
           << row(n + " TORQUE (MD)", s.modalDisplacement[j].moment);
     }
+    bool sections = false;
+    for (std::size_t j = 0; j < sys.appendageCount(); ++j)
+      for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {
+        if (!sections) out << " SECTION LOADS (APPENDAGE AXES, ABOUT THE CUT)\n";
+        sections = true;
+        const std::string n = sys.appendageName(j) + "/" + sys.cuts(j)[c].name;
+        out << row(n + " FORCE (MA)", s.sections[j][c].force)
+            << row(n + " TORQUE (MA)", s.sections[j][c].moment)
+            << row(n + " FORCE (MD)", s.sectionsModalDisplacement[j][c].force)
+            << row(n + " TORQUE (MD)", s.sectionsModalDisplacement[j][c].moment);
+      }
     bool drives = false;
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       if (sys.hingeCount(j) > 0) {

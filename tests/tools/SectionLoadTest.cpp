@@ -63,6 +63,7 @@ history = "half-sine:1:0.1"
 [simulation]
 duration = 0.3
 output_interval = 0.001
+summary_interval = 0.1
 integrator = "adams"
 rtol = 1e-8
 atol = 1e-11
@@ -98,7 +99,7 @@ TEST(SectionLoad, ConsistentMassCutMatchesTheElementForce) {
       {"mesh beam --elements 10 --length 10 --mass 5 --f1 2 --planar --out half.bdf",
        "mesh beam --elements 20 --length 20 --mass 10 --f1 0.5 --free --planar --out full.bdf",
        "modes half.bdf --out half.h5 --component half --nmodes 30 --interface 1 -q",
-       "simulate cut.toml --out sim.h5",
+       "simulate cut.toml --out sim.h5 --listing cut.txt",
        "transient full.bdf --load 11,2,half-sine:1:0.1 --dt 0.00002 --duration 0.3 "
        "--output-interval 0.001 --elements 5 --out fe.h5"},
       dir));
@@ -123,5 +124,10 @@ TEST(SectionLoad, ConsistentMassCutMatchesTheElementForce) {
       column(sim, "/loads/left/sections/quarter_span/modal_displacement/moment", 2);
   EXPECT_LT(maxDifference(vd, vFe), 5e-3 * vPeak);
   EXPECT_LT(maxDifference(md, mFe), 5e-3 * mPeak);
+  // The Figure 6 style listing carries the section loads by both methods.
+  const std::string listing = flexdyn::test::slurp(dir / "cut.txt");
+  for (const char* rowName : {"SECTION LOADS (APPENDAGE AXES, ABOUT THE CUT)",
+                              "left/quarter_span FORCE (MA)", "left/quarter_span TORQUE (MD)"})
+    EXPECT_NE(listing.find(rowName), std::string::npos) << rowName;
   fs::remove_all(dir);
 }
