@@ -5,6 +5,7 @@
 #include "eigen/ShiftInvertOperator.hpp"
 
 #include "BeamMatrices.hpp"
+#include "ModeCheck.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -18,12 +19,6 @@ using namespace flexdyn::eig::test;
 
 namespace {
 
-Eigen::VectorXd denseEigenvalues(const SparseMatrix& K, const SparseMatrix& M) {
-  const Eigen::MatrixXd Kd(K), Md(M);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
-  return es.eigenvalues();
-}
-
 // Normwise backward error ‖AY − X‖ / (‖A‖‖Y‖ + ‖X‖) of Y = A⁻¹X, A = K − σM.
 double solveError(const ShiftInvertOperator& op, const SparseMatrix& K, const SparseMatrix& M,
                   Eigen::Index columns = 1) {
@@ -31,8 +26,7 @@ double solveError(const ShiftInvertOperator& op, const SparseMatrix& K, const Sp
   std::mt19937 rng(11);
   std::normal_distribution<double> g;
   Eigen::MatrixXd X(n, columns), Y(n, columns);
-  for (Eigen::Index i = 0; i < X.size(); ++i)
-    X.data()[i] = g(rng);
+  for (Eigen::Index i = 0; i < X.size(); ++i) X.data()[i] = g(rng);
   if (columns == 1)
     op.performOp(X.data(), Y.data());
   else
@@ -43,8 +37,7 @@ double solveError(const ShiftInvertOperator& op, const SparseMatrix& K, const Sp
 
 SparseMatrix diagonal(const Eigen::VectorXd& d) {
   SparseMatrix D(d.size(), d.size());
-  for (Eigen::Index i = 0; i < d.size(); ++i)
-    D.insert(i, i) = d(i);
+  for (Eigen::Index i = 0; i < d.size(); ++i) D.insert(i, i) = d(i);
   D.makeCompressed();
   return D;
 }
@@ -65,8 +58,7 @@ TEST(IndefiniteFactor, InertiaMatchesDenseSpectrumAtManyShifts) {
                            Eigen::Index(101), n / 2, n - 30}) {
       // Midway between two distinct eigenvalues: k of them below σ.
       Eigen::Index j = k;
-      while (j < n && lambda(j) - lambda(j - 1) < 1e-8 * std::abs(lambda(j)))
-        ++j;
+      while (j < n && lambda(j) - lambda(j - 1) < 1e-8 * std::abs(lambda(j))) ++j;
       ASSERT_LT(j, n);
       const double sigma = 0.5 * (lambda(j - 1) + lambda(j));
       ASSERT_EQ(op.setShift(sigma, FactorKind::LDLt), FactorStatus::Success) << k;
@@ -190,8 +182,7 @@ TEST(IndefiniteFactor, BlockSolveEqualsColumnSolves) {
   for (double sigma : {-1.0, 0.5 * (lambda(9) + lambda(10))}) {
     ASSERT_EQ(op.setShift(sigma), FactorStatus::Success);
     op.performOp(X.data(), Y.data(), k);
-    for (Eigen::Index c = 0; c < k; ++c)
-      op.performOp(X.col(c).data(), y.col(c).data());
+    for (Eigen::Index c = 0; c < k; ++c) op.performOp(X.col(c).data(), y.col(c).data());
     EXPECT_LT((Y - y).norm(), 1e-12 * y.norm()) << toString(op.factorKind());
     EXPECT_LT(solveError(op, b.K, b.M, k), 1e-14);
     op.performOp(X.data(), Y.data(), 0); // nothing to do

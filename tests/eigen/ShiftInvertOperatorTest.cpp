@@ -4,6 +4,7 @@
 #include "eigen/EigenError.hpp"
 
 #include "BeamMatrices.hpp"
+#include "ModeCheck.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -17,19 +18,12 @@ using namespace flexdyn::eig::test;
 
 namespace {
 
-Eigen::VectorXd denseEigenvalues(const SparseMatrix& K, const SparseMatrix& M) {
-  const Eigen::MatrixXd Kd(K), Md(M);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
-  return es.eigenvalues();
-}
-
 double solveError(const ShiftInvertOperator& op, const SparseMatrix& K, const SparseMatrix& M) {
   const Eigen::Index n = K.rows();
   std::mt19937 rng(7);
   std::normal_distribution<double> g;
   Eigen::VectorXd x(n), y(n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    x(i) = g(rng);
+  for (Eigen::Index i = 0; i < n; ++i) x(i) = g(rng);
   op.performOp(x.data(), y.data());
   const Eigen::MatrixXd A = Eigen::MatrixXd(K) - op.shift() * Eigen::MatrixXd(M);
   // Normwise backward error of the solve: ‖Ay − x‖ / (‖A‖‖y‖ + ‖x‖).
@@ -142,8 +136,7 @@ TEST(ShiftInvertOperator, PerformOpAllocatesNothing) {
     ASSERT_EQ(op.setShift(-1.0, kind), FactorStatus::Success);
     op.performOp(x.data(), y.data()); // first solve may size the workspace
     const long before = op.cholmodAllocations();
-    for (int r = 0; r < 20; ++r)
-      op.performOp(x.data(), y.data());
+    for (int r = 0; r < 20; ++r) op.performOp(x.data(), y.data());
     EXPECT_EQ(op.cholmodAllocations(), before) << toString(kind);
   }
 }

@@ -14,31 +14,20 @@ using namespace flexdyn;
 
 namespace {
 
-fem::UniformBeamSpec spec(bool cantilever, double f1, double mass, double length) {
-  fem::UniformBeamSpec s;
-  s.elements = 10;
-  s.boundary = cantilever ? fem::UniformBeamSpec::Boundary::Cantilever
-                          : fem::UniformBeamSpec::Boundary::Free;
-  s.cantileverF1 = f1;
-  s.mass = mass;
-  s.length = length;
-  s.ratioI2 = 1.5;
-  return s;
-}
-
 struct Drift {
   double momentum = 0, angular = 0, energy = 0;
 };
 
 Drift run(bool motionDependent, solve::IntegratorKind kind, double rtol, double atol,
           double duration, long* steps = nullptr) {
-  const auto core = test::beamComponent("core", spec(false, 0.08, 60.0, 20.0), 10);
-  const auto wing = test::beamComponent("wing", spec(true, 0.25, 6.0, 8.0), 3);
+  const auto core = test::beamComponent("core", test::beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
+  const auto wing = test::beamComponent("wing", test::beamSpec(true, 0.25, 6.0, 8.0, 1.5), 3);
   synth::StationModel st;
   st.name = "core";
   st.component = core;
   st.modes = {6, 7, 8, 9};
-  const Eigen::Matrix3d toY = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d toY =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const synth::AppendageModel right{"right", wing, {0, 1, 2}, 11, {}, toY};
   const synth::AppendageModel left{"left", wing, {0, 1, 2}, 1, {}, toY.transpose()};
   std::vector<solve::AppendageInput> in{{right, {{1, 0, 0}}, std::nullopt, {}},
@@ -52,9 +41,9 @@ Drift run(bool motionDependent, solve::IntegratorKind kind, double rtol, double 
   y.head<3>() << 1.0, -2.0, 0.5;
   const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -1, 2).normalized()));
   y.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
-  y.segment<3>(nq) << 0.05, -0.02, 0.01;          // v_o
-  y.segment<3>(nq + 3) << 0.02, -0.03, 0.05;      // omega_o
-  for (Eigen::Index i = 0; i < 4; ++i) {           // station modes
+  y.segment<3>(nq) << 0.05, -0.02, 0.01;     // v_o
+  y.segment<3>(nq + 3) << 0.02, -0.03, 0.05; // omega_o
+  for (Eigen::Index i = 0; i < 4; ++i) {     // station modes
     y[7 + i] = 0.02 * (i + 1);
     y[nq + 6 + i] = -0.01 * (i + 1);
   }

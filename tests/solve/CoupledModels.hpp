@@ -17,6 +17,21 @@ namespace flexdyn::test {
 
 using ComponentPtr = std::shared_ptr<const synth::ComponentModes>;
 
+/// A 10-element uniform beam: cantilever (f1 its cantilever fundamental) or free-free, with
+/// I2 = ratioI2 I1 so that the two bending planes do not share frequencies.
+inline fem::UniformBeamSpec beamSpec(bool cantilever, double f1, double mass, double length,
+                                     double ratioI2) {
+  fem::UniformBeamSpec s;
+  s.elements = 10;
+  s.boundary = cantilever ? fem::UniformBeamSpec::Boundary::Cantilever
+                          : fem::UniformBeamSpec::Boundary::Free;
+  s.cantileverF1 = f1;
+  s.mass = mass;
+  s.length = length;
+  s.ratioI2 = ratioI2;
+  return s;
+}
+
 /// Uniform beam along x (grids 1..elements+1), cantilever at grid 1 or free-free.
 inline ComponentPtr beamComponent(const std::string& name, fem::UniformBeamSpec spec, int nmodes,
                                   const std::string& normalization = "mass") {

@@ -8,39 +8,11 @@
 #include "solve/CoupledSystem.hpp"
 #include "synth/LinearAssembly.hpp"
 #include "synth/ModalInvariants.hpp"
+#include "tests/solve/AllocationCounter.hpp"
 
-#include <atomic>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <random>
-
-// Counting allocator: every malloc/calloc/realloc of the process goes through here (glibc's
-// __libc_* are the real ones), so a test can assert that a code path does not allocate.
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void __libc_free(void*);
-}
-namespace {
-std::atomic<long> gAllocations{0};
-std::atomic<bool> gCounting{false};
-} // namespace
-extern "C" {
-void* malloc(size_t n) {
-  if (gCounting) ++gAllocations;
-  return __libc_malloc(n);
-}
-void* calloc(size_t a, size_t b) {
-  if (gCounting) ++gAllocations;
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, size_t n) {
-  if (gCounting) ++gAllocations;
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
 
 using namespace flexdyn;
 using solve::AppendageInput;
@@ -55,18 +27,6 @@ std::vector<std::int64_t> range(std::int64_t from, std::int64_t to) {
   return r;
 }
 
-fem::UniformBeamSpec beamSpec(bool cantilever, double f1, double mass, double length) {
-  fem::UniformBeamSpec s;
-  s.elements = 10;
-  s.boundary = cantilever ? fem::UniformBeamSpec::Boundary::Cantilever
-                          : fem::UniformBeamSpec::Boundary::Free;
-  s.cantileverF1 = f1;
-  s.mass = mass;
-  s.length = length;
-  s.ratioI2 = 1.7;
-  return s;
-}
-
 Eigen::Matrix3d rotation(double deg, Eigen::Vector3d axis) {
   return Eigen::AngleAxisd(deg * M_PI / 180.0, axis.normalized()).toRotationMatrix();
 }
@@ -78,8 +38,9 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 /// A free-free beam station (10 ft along x, grids 1..11) and two fixed cantilever appendages at
 /// grids 11 and 6 with general orientations: the 3-D case of the linear assembly.
 struct ThreeD {
-  ComponentPtr station = test::beamComponent("core", beamSpec(false, 0.5, 20.0, 10.0), 12);
-  ComponentPtr boom = test::beamComponent("boom", beamSpec(true, 1.5, 3.0, 6.0), 5);
+  ComponentPtr station =
+      test::beamComponent("core", test::beamSpec(false, 0.5, 20.0, 10.0, 1.7), 12);
+  ComponentPtr boom = test::beamComponent("boom", test::beamSpec(true, 1.5, 3.0, 6.0, 1.7), 5);
   synth::StationModel st() const {
     synth::StationModel s;
     s.name = "core";
@@ -88,10 +49,10 @@ struct ThreeD {
     return s;
   }
   std::vector<synth::AppendageModel> apps() const {
-    synth::AppendageModel a{"right", boom, range(0, 5), 11, Eigen::Vector3d::Zero(),
-                            rotation(90, {0, 0, 1})};
-    synth::AppendageModel b{"up", boom, {0, 2, 4}, 6, Eigen::Vector3d::Zero(),
-                            rotation(70, {1, -2, 0.5})};
+    synth::AppendageModel a{
+        "right", boom, range(0, 5), 11, Eigen::Vector3d::Zero(), rotation(90, {0, 0, 1})};
+    synth::AppendageModel b{
+        "up", boom, {0, 2, 4}, 6, Eigen::Vector3d::Zero(), rotation(70, {1, -2, 0.5})};
     return {a, b};
   }
 };
@@ -137,10 +98,11 @@ TEST(CoupledSystem, TimeZeroResponseAndLoadsEqualTheLinearAssembly) {
   const synth::InitialResponse r = la.initialResponse(la.stationLoad(3, {}, F, T));
   EXPECT_LT(relative(s.acceleration, r.acceleration), 1e-10);
   for (std::size_t j = 0; j < 2; ++j) {
-    EXPECT_LT((s.modalAcceleration[j].force - r.interfaceLoads[j].force).norm(),
-              1e-10 * F.norm()) << j;
+    EXPECT_LT((s.modalAcceleration[j].force - r.interfaceLoads[j].force).norm(), 1e-10 * F.norm())
+        << j;
     EXPECT_LT((s.modalAcceleration[j].moment - r.interfaceLoads[j].moment).norm(),
-              1e-10 * F.norm() * 10) << j;
+              1e-10 * F.norm() * 10)
+        << j;
   }
   // At rest the modal displacement loads are zero (no deflection yet).
   EXPECT_EQ(s.modalDisplacement[0].force.norm(), 0.0);
@@ -153,8 +115,12 @@ TEST(CoupledSystem, Table3TimeZeroValues) {
   st.name = "centre";
   st.rigid.mass = 5.0;
   st.rigidDofs = {false, true, false, false, false, false};
-  const synth::AppendageModel app{"beam", beam, range(0, 5), std::nullopt,
-                                  Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()};
+  const synth::AppendageModel app{"beam",
+                                  beam,
+                                  range(0, 5),
+                                  std::nullopt,
+                                  Eigen::Vector3d::Zero(),
+                                  Eigen::Matrix3d::Identity()};
   const synth::LinearAssembly la(st, {app});
   solve::StationForce f;
   f.force = Eigen::Vector3d(0, 10.0, 0);
@@ -165,7 +131,8 @@ TEST(CoupledSystem, Table3TimeZeroValues) {
   const synth::InitialResponse r = la.initialResponse(la.stationLoad(std::nullopt, {}, f.force));
   EXPECT_NEAR(s.acceleration[1], r.acceleration[0], 1e-8 * std::abs(r.acceleration[0]));
   for (int i = 0; i < 5; ++i)
-    EXPECT_NEAR(s.acceleration[6 + i], r.acceleration[1 + i], 1e-8 * std::abs(r.acceleration[1 + i]));
+    EXPECT_NEAR(s.acceleration[6 + i], r.acceleration[1 + i],
+                1e-8 * std::abs(r.acceleration[1 + i]));
   for (int k : {0, 2, 3, 4, 5}) EXPECT_EQ(s.acceleration[k], 0.0) << "locked rigid speed " << k;
   EXPECT_NEAR(s.modalAcceleration[0].force.y(), r.interfaceLoads[0].force.y(), 1e-8);
   EXPECT_NEAR(s.modalAcceleration[0].moment.z(), r.interfaceLoads[0].moment.z(), 1e-8);
@@ -182,7 +149,8 @@ Eigen::Matrix3d chain(const Eigen::Matrix3d& Csj, const std::vector<Eigen::Vecto
                       const Eigen::VectorXd& th) {
   Eigen::Matrix3d A = Csj;
   for (std::size_t k = 0; k < axes.size(); ++k)
-    A = A * Eigen::AngleAxisd(th[static_cast<Eigen::Index>(k)], axes[k].normalized()).toRotationMatrix();
+    A = A * Eigen::AngleAxisd(th[static_cast<Eigen::Index>(k)], axes[k].normalized())
+                .toRotationMatrix();
   return A;
 }
 
@@ -191,8 +159,10 @@ Eigen::Matrix3d chain(const Eigen::Matrix3d& Csj, const std::vector<Eigen::Vecto
 TEST(CoupledSystem, KineticEnergyIsThePointSum) {
   // T = 1/2 u^T M u against 1/2 sum m |r'|^2 over every point, at a general attitude, hinge
   // angles, rates and modal rates (xi = 0: the undeformed geometry of the invariants).
-  auto station = std::make_shared<synth::ComponentModes>(test::lumpedComponent("s", 7, 3, 11, false));
-  auto arm = std::make_shared<const synth::ComponentModes>(test::lumpedComponent("a", 6, 4, 12, true));
+  auto station =
+      std::make_shared<synth::ComponentModes>(test::lumpedComponent("s", 7, 3, 11, false));
+  auto arm =
+      std::make_shared<const synth::ComponentModes>(test::lumpedComponent("a", 6, 4, 12, true));
   synth::StationModel st;
   st.name = "s";
   st.component = station;
@@ -206,7 +176,8 @@ TEST(CoupledSystem, KineticEnergyIsThePointSum) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1, 1);
   Eigen::VectorXd y = sys.restState();
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.8, Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized()));
+  const Eigen::Quaterniond q(
+      Eigen::AngleAxisd(0.8, Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized()));
   y.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
   const Eigen::Index hq = sys.hingeOffset(0) + 1;
   y[hq] = 2.1;
@@ -221,7 +192,8 @@ TEST(CoupledSystem, KineticEnergyIsThePointSum) {
   const Eigen::VectorXd xs = u.segment(6, 3), th = y.segment(hq, 2), thd = u.segment(hq - 1, 2),
                         xj = u.segment(sys.modeOffset(0), 4);
   double ref = 0;
-  auto pointShape = [](const synth::ComponentModes& c, int p, const std::vector<std::int64_t>& modes) {
+  auto pointShape = [](const synth::ComponentModes& c, int p,
+                       const std::vector<std::int64_t>& modes) {
     Eigen::MatrixXd P(3, static_cast<Eigen::Index>(modes.size()));
     for (std::size_t j = 0; j < modes.size(); ++j)
       P.col(static_cast<Eigen::Index>(j)) = c.shapes.block(3 * p, modes[j], 3, 1);
@@ -232,15 +204,17 @@ TEST(CoupledSystem, KineticEnergyIsThePointSum) {
     const Eigen::Vector3d rd = v + C0 * (w.cross(x) + pointShape(*station, p, st.modes) * xs);
     ref += 0.5 * station->mass.coeff(3 * p, 3 * p) * rd.squaredNorm();
   }
-  const Eigen::Vector3d h = station->nodes.xyz.row(2).transpose(); // grid 3
+  const Eigen::Vector3d h = station->nodes.xyz.row(2).transpose();   // grid 3
   const Eigen::Vector3d ut = pointShape(*station, 2, st.modes) * xs; // Phi_t(g) xi_s'
   const double eps = 1e-6;
   const Eigen::Matrix3d A = chain(Csj, axes, th);
-  const Eigen::Matrix3d Ad = (chain(Csj, axes, th + eps * thd) - chain(Csj, axes, th - eps * thd)) / (2 * eps);
+  const Eigen::Matrix3d Ad =
+      (chain(Csj, axes, th + eps * thd) - chain(Csj, axes, th - eps * thd)) / (2 * eps);
   for (int p = 0; p < 6; ++p) { // r = R + C0 (h + Phi_t xi_s + A (rho + Psi xi)); rotations
-    const Eigen::Vector3d rho = arm->nodes.xyz.row(p).transpose();        // of the station grid
-    const Eigen::Vector3d p0 = h + A * rho;                                // are absent (no R DOFs)
-    const Eigen::Vector3d rd = v + C0 * (w.cross(p0) + ut + Ad * rho + A * pointShape(*arm, p, am.modes) * xj);
+    const Eigen::Vector3d rho = arm->nodes.xyz.row(p).transpose(); // of the station grid
+    const Eigen::Vector3d p0 = h + A * rho;                        // are absent (no R DOFs)
+    const Eigen::Vector3d rd =
+        v + C0 * (w.cross(p0) + ut + Ad * rho + A * pointShape(*arm, p, am.modes) * xj);
     ref += 0.5 * arm->mass.coeff(3 * p, 3 * p) * rd.squaredNorm();
   }
   EXPECT_NEAR(T / ref, 1.0, 1e-9);
@@ -248,11 +222,9 @@ TEST(CoupledSystem, KineticEnergyIsThePointSum) {
 
 TEST(CoupledSystem, EvaluationDoesNotAllocate) {
   // Design rule: M(q) is rebuilt and factorised in storage sized by the constructor.
-  gAllocations = 0; // the counter sees allocations (an Eigen temporary here)
-  gCounting = true;
+  const long beforeProbe = test::allocationCount(); // the counter sees an Eigen temporary
   const Eigen::VectorXd probe = Eigen::VectorXd::Ones(50) * 2.0;
-  gCounting = false;
-  ASSERT_GT(gAllocations.load(), 0) << probe.sum();
+  ASSERT_GT(test::allocationCount() - beforeProbe, 0) << probe.sum();
   for (bool gb : {false, true}) {
     const ThreeD m;
     std::vector<AppendageInput> in;
@@ -266,14 +238,13 @@ TEST(CoupledSystem, EvaluationDoesNotAllocate) {
     o.motionDependentTerms = gb;
     CoupledSystem sys(m.st(), in, {f}, {{solve::ForceHistory::parse("half-sine:2:3"), {}}}, o);
     Eigen::VectorXd y = sys.restState();
-    for (Eigen::Index i = 7; i < y.size(); ++i) y[i] = 0.01 * std::sin(3.0 * static_cast<double>(i));
+    for (Eigen::Index i = 7; i < y.size(); ++i)
+      y[i] = 0.01 * std::sin(3.0 * static_cast<double>(i));
     Eigen::VectorXd yd(y.size());
     ASSERT_EQ(sys.derivatives(0.1, y.data(), yd.data()), solve::EvaluationStatus::Ok);
-    gAllocations = 0;
-    gCounting = true;
+    const long before = test::allocationCount();
     for (int k = 0; k < 200; ++k) sys.derivatives(0.1 + 0.001 * k, y.data(), yd.data());
-    gCounting = false;
-    EXPECT_EQ(gAllocations.load(), 0) << "motion-dependent terms " << gb;
+    EXPECT_EQ(test::allocationCount() - before, 0) << "motion-dependent terms " << gb;
     EXPECT_TRUE(yd.allFinite());
   }
 }

@@ -11,36 +11,15 @@
 #include "solve/ResultsFile.hpp"
 #include "solve/TransientResultsFile.hpp"
 #include "synth/detail/Hdf5.hpp"
+#include "tests/solve/AllocationCounter.hpp" // the time loop must not allocate
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <gtest/gtest.h>
-#include <new>
 #include <numbers>
 #include <unistd.h>
-
-// Counting global allocator (the time loop must not allocate).
-namespace {
-std::atomic<long> gAllocations{0};
-}
-// GCC pairs the inlined malloc with the sized delete's free and warns; they do match here.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t n) {
-  ++gAllocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace fs = std::filesystem;
 using namespace flexdyn;
@@ -238,8 +217,7 @@ TEST(DirectTransient, CantileverStepTipLoadMeanIsStaticAndSpcForcesBalance) {
   mean /= r.time.back();
   EXPECT_NEAR(mean, statics, 0.01 * statics);
   double peak = 0;
-  for (size_t k = 0; k < r.time.size(); ++k)
-    peak = std::max(peak, disp(r, k, tip, 2));
+  for (size_t k = 0; k < r.time.size(); ++k) peak = std::max(peak, disp(r, k, tip, 2));
   EXPECT_GT(peak, 1.8 * statics); // dynamic overshoot of a suddenly applied load (≈ 2x)
   EXPECT_LT(peak, 2.1 * statics);
 
@@ -430,8 +408,8 @@ TEST(DirectTransient, TimeLoopDoesNotAllocate) {
   o.alpha = -0.1;
   long first = -1, last = -1;
   o.afterStep = [&](long step) {
-    if (step == 1) first = gAllocations.load();
-    last = gAllocations.load();
+    if (step == 1) first = test::allocationCount();
+    last = test::allocationCount();
   };
   const TransientResult r =
       fe.run({{21, 2, ForceHistory::parse("step:1 + triangle:10:0.1@0.05")}}, o);
@@ -489,8 +467,7 @@ TEST(DirectTransient, NonFiniteLoadStopsWithStepAndTime) {
   EXPECT_EQ(r.status, solve::TransientStatus::NonFinite);
   EXPECT_NE(r.message.find("step 5 (t = 0.05)"), std::string::npos) << r.message;
   EXPECT_EQ(r.time.size(), 5u); // t = 0 .. 0.04 kept, nothing non-finite stored
-  for (double x : r.displacement)
-    EXPECT_TRUE(std::isfinite(x));
+  for (double x : r.displacement) EXPECT_TRUE(std::isfinite(x));
 }
 
 TEST(DirectTransient, MechanismFailsFactorisation) {

@@ -1,36 +1,15 @@
 // Force histories: closed-form values of each shape, the spec grammar, sums, CSV tables and
 // their errors (file:line), and evaluation without allocation.
 #include "solve/ForceHistory.hpp"
+#include "tests/solve/AllocationCounter.hpp" // evaluation must not allocate
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
-#include <new>
 #include <numbers>
 #include <unistd.h>
-
-// Counting global allocator: evaluation must not allocate.
-namespace {
-std::atomic<long> gAllocations{0};
-}
-// GCC pairs the inlined malloc with the sized delete's free and warns; they do match here.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t n) {
-  ++gAllocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace fs = std::filesystem;
 using flexdyn::solve::ForceHistory;
@@ -79,8 +58,7 @@ TEST(ForceHistory, TrianglePulseIsSymmetricWithPeakAtMidDuration) {
   // Impulse = peak * duration / 2, by the trapezoid rule (exact for piecewise linear).
   double impulse = 0;
   const int n = 1000;
-  for (int i = 0; i < n; ++i)
-    impulse += 0.5 * (f(i * 2.0 / n) + f((i + 1) * 2.0 / n)) * 2.0 / n;
+  for (int i = 0; i < n; ++i) impulse += 0.5 * (f(i * 2.0 / n) + f((i + 1) * 2.0 / n)) * 2.0 / n;
   EXPECT_NEAR(impulse, 5.0, 1e-12);
 }
 
@@ -137,8 +115,7 @@ TEST(ForceHistory, CsvErrorsNameFileAndLine) {
   const fs::path empty = writeFile("empty.csv", "# nothing\n");
   EXPECT_NE(errorOf("csv:" + empty.string()).find("no data rows"), std::string::npos);
   EXPECT_NE(errorOf("csv:/nonexistent/x.csv").find("cannot open"), std::string::npos);
-  for (const fs::path& p : {bad, back, three, empty})
-    fs::remove(p);
+  for (const fs::path& p : {bad, back, three, empty}) fs::remove(p);
 }
 
 TEST(ForceHistory, BadSpecsAreTypedErrors) {
@@ -159,11 +136,10 @@ TEST(ForceHistory, EvaluationDoesNotAllocate) {
   const fs::path p = writeFile("alloc.csv", "0,0\n1,1\n2,0\n");
   const ForceHistory f =
       ForceHistory::parse("step:1 + triangle:2:1 + half-sine:3:1 + csv:" + p.string());
-  const long before = gAllocations.load();
+  const long before = flexdyn::test::allocationCount();
   double sum = 0;
-  for (int i = 0; i < 10000; ++i)
-    sum += f(i * 1e-3);
-  EXPECT_EQ(gAllocations.load(), before);
+  for (int i = 0; i < 10000; ++i) sum += f(i * 1e-3);
+  EXPECT_EQ(flexdyn::test::allocationCount(), before);
   EXPECT_TRUE(std::isfinite(sum));
   fs::remove(p);
 }

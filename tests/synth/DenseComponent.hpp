@@ -6,6 +6,7 @@
 
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckReader.hpp"
+#include "fem/ModelGenerators.hpp"
 #include "fem/StructuralMatrices.hpp"
 #include "synth/ComponentModes.hpp"
 
@@ -51,8 +52,7 @@ inline synth::ComponentModes denseComponent(const fem::Model& model,
   c.mass = g.M;
   if (o.unitDof) {
     const int row = g.dofs.index(o.unitDof->first, o.unitDof->second);
-    for (Eigen::Index j = 0; j < n; ++j)
-      shapes.col(j) /= shapes(row, j);
+    for (Eigen::Index j = 0; j < n; ++j) shapes.col(j) /= shapes(row, j);
     c.normalization =
         "grid:" + std::to_string(o.unitDof->first) + "," + std::to_string(o.unitDof->second);
   }
@@ -77,6 +77,17 @@ inline synth::ComponentModes denseComponent(const fem::Model& model,
 inline synth::ComponentModes denseComponent(const std::string& deckPath,
                                             const DenseComponentOptions& o) {
   return denseComponent(fem::readDeck(deckPath), o);
+}
+
+/// The planar free-free uniform beam (generator defaults, 20 elements, x-y bending only: 3
+/// rigid-body modes), its `keep` lowest modes (-1: all).
+inline synth::ComponentModes planarFreeBeam(const std::string& name, int keep = -1) {
+  fem::UniformBeamSpec s;
+  s.elements = 20;
+  s.planar = true;
+  s.boundary = fem::UniformBeamSpec::Boundary::Free;
+  return denseComponent(fem::readDeckText(fem::uniformBeamDeck(s), "free.bdf"),
+                        {name, std::nullopt, std::nullopt, keep});
 }
 
 } // namespace flexdyn::test

@@ -159,12 +159,7 @@ TEST(ModeSelection, ExplicitListAndFirstN) {
 
 // Free-free: the gain ranking keeps flexible modes only, and a target picks the coupled ones.
 TEST(ModeSelection, GainRankingOfAFreeFreeBeam) {
-  fem::UniformBeamSpec s;
-  s.elements = 20;
-  s.planar = true;
-  s.boundary = fem::UniformBeamSpec::Boundary::Free;
-  const synth::ComponentModes c = test::denseComponent(
-      fem::readDeckText(fem::uniformBeamDeck(s), "free.bdf"), {"free", std::nullopt, std::nullopt});
+  const synth::ComponentModes c = test::planarFreeBeam("free");
   const synth::ModalGain g = synth::modalGain(c, {11, 1, {Direction::Y}, {Direction::Y}});
   const synth::Ranking r = synth::gainRanking(g);
   EXPECT_EQ(r.measure, "gain");

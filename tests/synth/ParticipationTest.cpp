@@ -45,8 +45,7 @@ std::vector<Table2Row> readTable2() {
     std::vector<std::string> f;
     std::stringstream ss(line);
     std::string cell;
-    while (std::getline(ss, cell, ','))
-      f.push_back(cell);
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
     f.resize(8);
     Table2Row r;
     r.mode = std::stoi(f[0]);
@@ -158,8 +157,7 @@ TEST(Participation, BetaLIsTheModalLeverArm) {
   EXPECT_NEAR(synth::betaL(p, bend[0], Direction::Y, Direction::RZ), 7.2648, 1e-3);
   // The sum over all modes of V_i M_i / M_eq,i is the static moment M_J L / 2 (less the root's).
   double s = 0;
-  for (Eigen::Index i = 0; i < p.modes(); ++i)
-    s += p.L(i, 1) * p.L(i, 5) / p.generalizedMass[i];
+  for (Eigen::Index i = 0; i < p.modes(); ++i) s += p.L(i, 1) * p.L(i, 5) / p.generalizedMass[i];
   EXPECT_NEAR(s, 25.0, 0.01 * 25.0);
   EXPECT_THROW(synth::betaL(p, bend[0], Direction::RZ, Direction::Y), synth::ParticipationError);
   synth::InterfaceParticipation q = p;
@@ -175,8 +173,7 @@ TEST(Participation, EveryMpfColumnSumsToOneOverAllModes) {
   d << "SPC = 1\nBEGIN BULK\nMAT1,1,1.0E4,,0.3,0.\nPBAR,1,1,0.5,0.02,0.03,0.04\n";
   for (int g = 1; g <= 6; ++g)
     d << "GRID," << g << ",,0.," << 0.4 * (g - 1) << "," << 0.1 * (g % 3) << "\n";
-  for (int e = 1; e <= 5; ++e)
-    d << "CBAR," << e << ",1," << e << "," << e + 1 << ",1.,0.,0.\n";
+  for (int e = 1; e <= 5; ++e) d << "CBAR," << e << ",1," << e << "," << e + 1 << ",1.,0.,0.\n";
   for (int g = 2; g <= 6; ++g)
     d << "CONM2," << 100 + g << "," << g << ",," << 0.3 + 0.1 * g << ",0.05," << 0.0 << ","
       << -0.02 * g << "\n," << 0.01 * g << ",," << 0.02 << ",,," << 0.015 << "\n";
@@ -252,12 +249,7 @@ TEST(Participation, TypedErrors) {
 // modes are left out; antisymmetric modes have no deflection at mid-span and get no share; the
 // first symmetric bending mode leads; translation gains are reciprocal.
 TEST(ModalGain, FreeFreeBeamRanking) {
-  fem::UniformBeamSpec s;
-  s.elements = 20;
-  s.planar = true;
-  s.boundary = fem::UniformBeamSpec::Boundary::Free;
-  const synth::ComponentModes c = test::denseComponent(
-      fem::readDeckText(fem::uniformBeamDeck(s), "free.bdf"), {"free", std::nullopt, std::nullopt});
+  const synth::ComponentModes c = test::planarFreeBeam("free");
   ASSERT_EQ(c.rigidBodyModes, 3); // x, y, rz in the plane
   synth::ModalGainRequest q;
   q.forcingGrid = 11;
@@ -276,8 +268,7 @@ TEST(ModalGain, FreeFreeBeamRanking) {
     EXPECT_NEAR(g.gain(static_cast<Eigen::Index>(k), 0), pa * pf / (meq * w2), 1e-14);
     EXPECT_NEAR(g.gain(static_cast<Eigen::Index>(k), 1), pr * pf / (meq * w2), 1e-14);
   }
-  for (int j = 0; j < 2; ++j)
-    EXPECT_NEAR(g.fraction.col(j).sum(), 1.0, 1e-12);
+  for (int j = 0; j < 2; ++j) EXPECT_NEAR(g.fraction.col(j).sum(), 1.0, 1e-12);
   // Bending in y: the lowest flexible y-bending mode is symmetric and leads.
   Eigen::Index best = 0;
   g.score.maxCoeff(&best);

@@ -39,8 +39,7 @@ protected:
         << "stderr: " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(outDir));
-    for (const auto& e : fs::directory_iterator(dir_)) // no temporaries either
-      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    flexdyn::test::expectNoTemporaries(dir_);
   }
 
   fs::path dir_;

@@ -38,6 +38,12 @@ inline std::filesystem::path emptyDirectory(const std::string& name, bool perTes
   return d;
 }
 
+/// A failed run leaves no temporary output (`.name.tmp-*`) in `dir`.
+inline void expectNoTemporaries(const std::filesystem::path& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
 /// Runs the shell command line from `dir` (relative paths are under it).
 inline RunResult runCommand(const std::string& commandLine, const std::filesystem::path& dir) {
   const std::filesystem::path out = dir / "stdout.txt", err = dir / "stderr.txt";

@@ -4,7 +4,6 @@
 #include "tests/synth/DenseComponent.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
-#include "fem/ModelGenerators.hpp"
 #include "synth/ModalDatabase.hpp"
 
 #include <cstdlib>
@@ -33,13 +32,7 @@ protected:
     static const synth::ComponentModes beam = test::denseComponent(
         std::string(FLEXDYN_SOURCE_DIR) + "/data/decks/table2_cantilever_planar.bdf",
         {"beam", 1, std::make_pair(41, 2), 16});
-    fem::UniformBeamSpec s;
-    s.elements = 20;
-    s.planar = true;
-    s.boundary = fem::UniformBeamSpec::Boundary::Free;
-    static const synth::ComponentModes station =
-        test::denseComponent(fem::readDeckText(fem::uniformBeamDeck(s), "free.bdf"),
-                             {"station", std::nullopt, std::nullopt, 16});
+    static const synth::ComponentModes station = test::planarFreeBeam("station", 16);
     synth::ModalDatabase db = synth::ModalDatabase::create(db_, beam.units);
     db.writeComponent(beam);
     db.writeComponent(station);
@@ -72,8 +65,7 @@ protected:
         << "stderr: " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_TRUE(slurp(db_) == before) << "database changed by a failed run: " << args;
-    for (const auto& e : fs::directory_iterator(dir_))
-      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    flexdyn::test::expectNoTemporaries(dir_);
   }
 
   fs::path dir_, db_;

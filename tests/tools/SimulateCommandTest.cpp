@@ -65,8 +65,7 @@ protected:
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "bad.h5"));
     EXPECT_FALSE(fs::exists(dir_ / "badcsv"));
-    for (const auto& e : fs::directory_iterator(dir_))
-      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    flexdyn::test::expectNoTemporaries(dir_);
   }
 
   static fs::path dir_;

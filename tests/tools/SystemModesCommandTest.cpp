@@ -64,8 +64,7 @@ protected:
     EXPECT_TRUE(std::regex_search(r.err, std::regex("^flexdyn: error: " + pattern))) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(out)) << out;
-    for (const auto& e : fs::directory_iterator(dir_))
-      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    flexdyn::test::expectNoTemporaries(dir_);
   }
 
   static fs::path dir_;
