@@ -11,6 +11,7 @@
 // modes, 2 cantilever modes per appendage) by modal acceleration and by modal displacement,
 // against -M1 at end A of the appendage's root element of the 79-grid model: peak within 5 %.
 #include "solve/ResultsReader.hpp"
+#include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
 #include <algorithm>
@@ -31,18 +32,7 @@ namespace {
 using flexdyn::test::runFlexdyn;
 using flexdyn::test::slurp;
 using Result = flexdyn::test::RunResult;
-
-/// Column `col` of a [nt, k] dataset, or element `e`, quantity `col` of a [nt, ne, 12] one.
-std::vector<double> column(const ResultsReader& r, const std::string& path, std::size_t col,
-                           std::size_t e = 0) {
-  const auto s = r.read(path);
-  std::size_t stride = 1;
-  for (std::size_t d = 1; d < s.dims.size(); ++d) stride *= s.dims[d];
-  const std::size_t inner = s.dims.size() == 3 ? e * s.dims[2] + col : col;
-  std::vector<double> v(s.dims[0]);
-  for (std::size_t k = 0; k < v.size(); ++k) v[k] = s.values[k * stride + inner];
-  return v;
-}
+using flexdyn::test::column;
 
 double peak(const std::vector<double>& v, std::size_t n) {
   double p = 0.0;

@@ -7,6 +7,7 @@
 // the CBAR end forces of `flexdyn transient`. A smooth load (half-sine, 0.1 s) keeps the one mode
 // ARPACK cannot return (29 of the 30 a-set DOFs) quasi-static, so the comparison is tight.
 #include "solve/ResultsReader.hpp"
+#include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
 #include <algorithm>
@@ -21,6 +22,7 @@ namespace fs = std::filesystem;
 using flexdyn::solve::ResultsReader;
 using flexdyn::test::runFlexdyn;
 using Result = flexdyn::test::RunResult;
+using flexdyn::test::column;
 
 namespace {
 
@@ -68,15 +70,6 @@ integrator = "adams"
 rtol = 1e-8
 atol = 1e-11
 )";
-
-std::vector<double> column(const ResultsReader& r, const std::string& path, std::size_t col) {
-  const auto s = r.read(path);
-  std::size_t stride = 1;
-  for (std::size_t d = 1; d < s.dims.size(); ++d) stride *= s.dims[d];
-  std::vector<double> v(s.dims[0]);
-  for (std::size_t k = 0; k < v.size(); ++k) v[k] = s.values[k * stride + col];
-  return v;
-}
 
 double maxAbs(const std::vector<double>& v) {
   double m = 0;

@@ -16,6 +16,7 @@
 #include <regex>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 using flexdyn::solve::ResultsReader;
@@ -51,16 +52,23 @@ protected:
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
-  /// Elastic energy of the synthesis at sample k: total minus the rigid p^2 / 2m.
-  static double elastic(const ResultsReader& r, std::size_t k) {
+  /// Elastic energy of the synthesis at every output: total minus the rigid p^2 / 2m.
+  static std::vector<double> elastic(const ResultsReader& r) {
     const auto e = r.read("/invariants/energy"), p = r.read("/invariants/linear_momentum");
-    const double px = p.values[3 * k], py = p.values[3 * k + 1], pz = p.values[3 * k + 2];
-    return e.values[k] - (px * px + py * py + pz * pz) / (2 * mass_);
+    std::vector<double> v(e.values.size());
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const double px = p.values[3 * k], py = p.values[3 * k + 1], pz = p.values[3 * k + 2];
+      v[k] = e.values[k] - (px * px + py * py + pz * pz) / (2 * mass_);
+    }
+    return v;
   }
   /// The same for the direct transient (its momentum after the pulse is the impulse along x).
-  static double elasticFe(const ResultsReader& r, std::size_t k) {
-    return r.read("/energy/kinetic").values[k] + r.read("/energy/strain").values[k] -
-           kImpulse * kImpulse / (2 * mass_);
+  static std::vector<double> elasticFe(const ResultsReader& r) {
+    const auto kinetic = r.read("/energy/kinetic"), strain = r.read("/energy/strain");
+    std::vector<double> v(kinetic.values.size());
+    for (std::size_t k = 0; k < v.size(); ++k)
+      v[k] = kinetic.values[k] + strain.values[k] - kImpulse * kImpulse / (2 * mass_);
+    return v;
   }
 
   static inline fs::path dir_;
@@ -81,14 +89,15 @@ TEST_F(StationDocking, MomentumAfterThePulseIsItsImpulse) {
 TEST_F(StationDocking, ElasticEnergyLeftByThePulseMatchesTheFullModel) {
   const ResultsReader sim(dir_ / "all.h5"), fe(dir_ / "fe.h5");
   ASSERT_EQ(sim.time().size(), fe.time().size());
-  const double ref = elasticFe(fe, 100);
+  const std::vector<double> syn = elastic(sim), full = elasticFe(fe);
+  const double ref = full[100];
   ASSERT_GT(ref, 1.0); // lbf in: a few in-lbf of vibration against ~200 of rigid motion
   for (std::size_t k : {100u, 150u, 200u}) {
     SCOPED_TRACE("t = " + std::to_string(sim.time()[k]));
     // No damping: each model keeps what the pulse left (Newmark conserves it exactly).
-    EXPECT_NEAR(elasticFe(fe, k), ref, 1e-6 * ref);
-    EXPECT_NEAR(elastic(sim, k), elastic(sim, 100), 1e-6 * ref);
-    EXPECT_NEAR(elastic(sim, k), ref, 2e-3 * ref); // measured -5.6e-4: truncation
+    EXPECT_NEAR(full[k], ref, 1e-6 * ref);
+    EXPECT_NEAR(syn[k], syn[100], 1e-6 * ref);
+    EXPECT_NEAR(syn[k], ref, 2e-3 * ref); // measured -5.6e-4: truncation
   }
 }
 
@@ -101,7 +110,7 @@ TEST_F(StationDocking, FourWingModesMissPartOfTheEnergy) {
   const Result r = runFlexdyn("simulate four.toml --out four.h5", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const ResultsReader four(dir_ / "four.h5"), fe(dir_ / "fe.h5");
-  EXPECT_LT(elastic(four, 200), 0.95 * elasticFe(fe, 200));
+  EXPECT_LT(elastic(four)[200], 0.95 * elasticFe(fe)[200]);
 }
 
 } // namespace
