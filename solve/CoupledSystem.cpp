@@ -224,6 +224,7 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   rhs_ = Eigen::VectorXd::Zero(nu_);
   udS_ = Eigen::VectorXd::Zero(nu_);
   tmpS_ = Eigen::VectorXd::Zero(std::max<Eigen::Index>(nu_, 1));
+  rows3_ = Eigen::MatrixXd::Zero(3, nu_);
   C0_.setIdentity();
   lowRank_ = setUpLowRank();
 }
@@ -397,15 +398,20 @@ void CoupledSystem::kinematicsAll(const double* y) {
   C0_ = attitude(y);
   uS_ = Eigen::Map<const Eigen::VectorXd>(u, nu_);
   uS_.head<3>() = C0_.transpose() * Eigen::Vector3d(u[0], u[1], u[2]); // v_S = C_0^T v_o
-  for (Part& p : parts_) kinematics(p, y, uS_.data());
+  for (Part& p : parts_) // a fixed part's z, p enter only the loads and [G], [B]
+    if (p.nh > 0 || motionDependent_ || loadKinematics_) kinematics(p, y, uS_.data());
+}
+
+void CoupledSystem::buildMass() {
+  M_ = Mfixed_;
+  for (const Part& p : parts_)
+    if (p.nh > 0) addAppendageMass(p, M_);
 }
 
 EvaluationStatus CoupledSystem::prepare(const double* y, bool allowFrozen) {
   kinematicsAll(y);
   if (allowFrozen && frozen_ && factored_) return EvaluationStatus::Ok;
-  M_ = Mfixed_;
-  for (const Part& p : parts_)
-    if (p.nh > 0) addAppendageMass(p, M_);
+  buildMass();
   F_ = M_;
   for (int a = 0; a < 6; ++a)
     if (locked_[static_cast<std::size_t>(a)]) { // a retained-DOF mask: the speed stays zero
@@ -423,15 +429,17 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
   if (st != EvaluationStatus::Ok) return st;
   const double* q = y;
   const Eigen::Vector3d v = uS_.head<3>(), w = uS_.segment<3>(3);
-  if (lowRank_) { // generalized momenta dT/du = (M_c + E^T dQ E) u
-    p_.noalias() = McFull_ * uS_;
+  // The rigid rows of the generalized momenta dT/du = (M_c + E^T dQ E) u (all f_vel needs).
+  auto pr = p_.head<6>();
+  if (lowRank_) {
+    pr.noalias() = McFull_.topRows<6>() * uS_;
     if (nw_ > 0) {
       wv_.noalias() = Efull_ * uS_;
       applyBlocks(wv_, sv_);
-      p_.noalias() += Efull_.transpose() * sv_;
+      pr.noalias() += Efull_.leftCols<6>().transpose() * sv_;
     }
   } else {
-    p_.noalias() = M_ * uS_;
+    pr.noalias() = M_.topRows<6>() * uS_;
   }
   rhs_.setZero(); // becomes f_ext + f_control - f_vel - K q - D u
 
@@ -559,9 +567,11 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
   if (y.size() != stateSize()) throw CoupledSystemError("snapshot: state size");
   const bool wasFrozen = frozen_;
   frozen_ = false;
+  loadKinematics_ = true;
   Eigen::VectorXd yd(stateSize());
   const EvaluationStatus st = derivatives(t, y.data(), yd.data());
   frozen_ = wasFrozen;
+  loadKinematics_ = false;
   if (st != EvaluationStatus::Ok) return st;
   out.acceleration = yd.tail(nu_);
   out.modalAcceleration.clear();
@@ -623,10 +633,36 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
 }
 
 Eigen::MatrixXd CoupledSystem::massMatrix(const Eigen::VectorXd& y) {
-  prepare(y.data(), false); // M_ is built even when its factorisation fails
-  Eigen::MatrixXd T = Eigen::MatrixXd::Identity(nu_, nu_); // u_S = T u, T = diag(C_0^T, I)
-  T.topLeftCorner<3, 3>() = C0_.transpose();
-  return T.transpose() * M_ * T;
+  if (y.size() != stateSize()) throw CoupledSystemError("massMatrix: state size");
+  Eigen::MatrixXd out(nu_, nu_);
+  massMatrix(y.data(), out);
+  return out;
+}
+
+void CoupledSystem::massMatrix(const double* y, Eigen::MatrixXd& out) {
+  kinematicsAll(y);
+  buildMass();
+  factored_ = false; // the direct path's factor no longer belongs to M_
+  // u_S = T u with T = diag(C_0^T, I): T^T M T changes the v rows and columns only.
+  out = M_;
+  rows3_.noalias() = C0_ * M_.topRows<3>();
+  out.topRows<3>() = rows3_;
+  rows3_.noalias() = C0_ * out.leftCols<3>().transpose();
+  out.leftCols<3>() = rows3_.transpose();
+}
+
+Eigen::VectorXd CoupledSystem::speedStiffness() const {
+  Eigen::VectorXd k = Eigen::VectorXd::Zero(nu_);
+  k.segment(6, ns_) = Ks_;
+  for (const Part& p : parts_) k.segment(p.mU, p.n) = p.K;
+  return k;
+}
+
+Eigen::VectorXd CoupledSystem::speedDamping() const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(nu_);
+  d.segment(6, ns_) = Ds_;
+  for (const Part& p : parts_) d.segment(p.mU, p.n) = p.D;
+  return d;
 }
 
 double CoupledSystem::energy(const Eigen::VectorXd& y) {

@@ -146,6 +146,12 @@ public:
 
   /// Mass matrix in the speeds u as FORMULATION.md writes it (v_o in N), at y.
   Eigen::MatrixXd massMatrix(const Eigen::VectorXd& y);
+  /// The same into out (nu x nu, sized by the caller): no heap allocation.
+  void massMatrix(const double* y, Eigen::MatrixXd& out);
+  /// Modal stiffness and viscous damping per speed (K_i q_(i+1), D_i u_i; zero for the rigid
+  /// and hinge speeds): the linear part of the forces, for an implicit integrator's matrix.
+  Eigen::VectorXd speedStiffness() const;
+  Eigen::VectorXd speedDamping() const;
   /// Kinetic plus modal strain energy (FORMULATION.md "Invariants").
   double energy(const Eigen::VectorXd& y);
   /// Total linear momentum sum m r' in N.
@@ -203,6 +209,8 @@ private:
   EvaluationStatus prepareLowRank(const double* y, bool allowFrozen);
   /// C_0, S-frame speeds, kinematics of every part and (unless frozen) M and its factor.
   EvaluationStatus prepare(const double* y, bool allowFrozen);
+  /// M_ = M(q) at the kinematics of kinematicsAll (station-axes speeds).
+  void buildMass();
   /// u_S' for (t, y) into udS_.
   EvaluationStatus evaluate(double t, const double* y);
   /// Inertial wrench -[F; T] (appendage axes, about the interface) of the points in `inv`.
@@ -213,7 +221,8 @@ private:
   Eigen::Index ns_ = 0, nq_ = 0, nu_ = 0, S_ = 0;
   std::array<bool, 6> locked_{};
   bool motionDependent_ = false, frozen_ = false, factored_ = false;
-  Eigen::MatrixXd Mst_; // station Mz (6 + ns) about O_B
+  bool loadKinematics_ = false; // snapshot: kinematics of the fixed parts too
+  Eigen::MatrixXd Mst_;         // station Mz (6 + ns) about O_B
   Eigen::VectorXd Ks_, Ds_;
   std::vector<Part> parts_;
   struct Force {
@@ -236,6 +245,7 @@ private:
   std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> capLu_; // factors Cap_
   Eigen::VectorXd wv_, sv_;
   Eigen::VectorXd uS_, p_, rhs_, udS_, tmpS_;
+  Eigen::MatrixXd rows3_; // 3 x nu (massMatrix's axis change)
   Eigen::Matrix3d C0_;
 };
 

@@ -1,5 +1,7 @@
 #include "solve/Simulation.hpp"
 
+#include "solve/NewmarkIntegrator.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cvode/cvode.h>
@@ -13,7 +15,17 @@
 
 namespace flexdyn::solve {
 
-const char* toString(IntegratorKind k) { return k == IntegratorKind::Adams ? "adams" : "bdf"; }
+const char* toString(IntegratorKind k) {
+  switch (k) {
+  case IntegratorKind::Adams:
+    return "adams";
+  case IntegratorKind::BDF:
+    return "bdf";
+  case IntegratorKind::Newmark:
+    return "newmark";
+  }
+  return "?";
+}
 
 const char* toString(SimulationStatus s) {
   switch (s) {
@@ -49,7 +61,8 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     if (refresh) u->lastUpdate = nst;
     u->system->freezeMass(!refresh);
   }
-  const EvaluationStatus st = u->system->derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  const EvaluationStatus st =
+      u->system->derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   if (st == EvaluationStatus::Ok) return 0;
   u->last = st;
   u->lastTime = t;
@@ -80,27 +93,11 @@ void check(int flag, const char* what) {
                              CVodeGetReturnFlagName(flag));
 }
 
-} // namespace
-
-SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
-                          const SimulationOptions& o) {
-  if (!(o.duration > 0) || !std::isfinite(o.duration))
-    throw std::invalid_argument("simulation duration must be > 0");
-  if (o.outputInterval < 0 || !(o.rtol > 0) || !(o.atol > 0) || o.maxStep < 0 ||
-      o.massUpdateSteps < 0)
-    throw std::invalid_argument("simulation options: intervals, tolerances and steps must be "
-                                "positive");
-  if (y0.size() != system.stateSize() || !y0.allFinite())
-    throw std::invalid_argument("initial state: wrong size or non-finite");
-  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
-  const auto nOut = static_cast<long>(std::floor(o.duration / dt * (1 + 1e-12)));
-  std::vector<double> times;
-  for (long k = 0; k <= nOut; ++k) times.push_back(static_cast<double>(k) * dt);
-  if (o.duration - times.back() > 1e-9 * o.duration) times.push_back(o.duration);
-
-  SimulationResult res;
-  const auto start = std::chrono::steady_clock::now();
-  auto record = [&](double t, const Eigen::VectorXd& y) {
+/// Output recording and failure reports shared by the integrators.
+struct Recorder {
+  CoupledSystem& system;
+  SimulationResult& res;
+  EvaluationStatus record(double t, const Eigen::VectorXd& y) {
     Snapshot s;
     const EvaluationStatus st = system.snapshot(t, y, s);
     if (st != EvaluationStatus::Ok) return st;
@@ -108,31 +105,40 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
     res.states.push_back(y);
     res.snapshots.push_back(std::move(s));
     return st;
-  };
-  auto fail = [&](SimulationStatus s, double t, const std::string& what) {
+  }
+  void fail(SimulationStatus s, double t, const std::string& what) {
     res.status = s;
     res.failureTime = t;
     std::ostringstream m;
     m.precision(10);
     m << "simulation failed at t = " << t << ": " << what;
     res.message = m.str();
-  };
-  auto statusOf = [](EvaluationStatus e) {
+  }
+  static SimulationStatus statusOf(EvaluationStatus e) {
     return e == EvaluationStatus::SingularMass ? SimulationStatus::SingularMass
                                                : SimulationStatus::NonFinite;
-  };
-  auto describe = [](EvaluationStatus e) {
+  }
+  static std::string describe(EvaluationStatus e) {
     return e == EvaluationStatus::SingularMass
                ? std::string("the system mass matrix is singular or not positive definite")
                : std::string("the accelerations are not finite");
-  };
-
-  const EvaluationStatus s0 = record(0.0, y0);
-  if (s0 != EvaluationStatus::Ok) {
-    fail(statusOf(s0), 0.0, describe(s0));
-    return res;
   }
+  /// Records the output at t_k; false (with the failure set) if it cannot.
+  bool output(double t, const Eigen::VectorXd& y) {
+    if (!y.allFinite()) {
+      fail(SimulationStatus::NonFinite, t, "the state is not finite");
+      return false;
+    }
+    const EvaluationStatus st = record(t, y);
+    if (st == EvaluationStatus::Ok) return true;
+    fail(statusOf(st), t, describe(st));
+    return false;
+  }
+};
 
+void runCvode(CoupledSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
+              const std::vector<double>& times, Recorder& out) {
+  SimulationResult& res = out.res;
   Cvode cv;
   check(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
   const auto n = static_cast<sunindextype>(system.stateSize());
@@ -168,31 +174,94 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
       sunrealtype tcur = t;
       CVodeGetCurrentTime(cv.mem, &tcur);
       if (ud.last != EvaluationStatus::Ok && flag == CV_RHSFUNC_FAIL)
-        fail(statusOf(ud.last), ud.lastTime, describe(ud.last));
+        out.fail(Recorder::statusOf(ud.last), ud.lastTime, Recorder::describe(ud.last));
       else
-        fail(SimulationStatus::IntegratorFailure, tcur,
-             std::string("CVODE ") + CVodeGetReturnFlagName(flag) +
-                 (ud.last != EvaluationStatus::Ok ? " (last evaluation: " + describe(ud.last) + ")"
-                                                  : std::string()));
+        out.fail(SimulationStatus::IntegratorFailure, tcur,
+                 std::string("CVODE ") + CVodeGetReturnFlagName(flag) +
+                     (ud.last != EvaluationStatus::Ok
+                          ? " (last evaluation: " + Recorder::describe(ud.last) + ")"
+                          : std::string()));
       break;
     }
     y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n);
-    if (!y.allFinite()) {
-      fail(SimulationStatus::NonFinite, t, "the state is not finite");
-      break;
-    }
-    const EvaluationStatus st = record(times[k], y);
-    if (st != EvaluationStatus::Ok) {
-      fail(statusOf(st), times[k], describe(st));
-      break;
-    }
+    if (!out.output(times[k], y)) break;
     if (o.progress) o.progress(times[k], times[k] / o.duration);
   }
   CVodeGetNumSteps(cv.mem, &res.steps);
   CVodeGetNumRhsEvals(cv.mem, &res.rhsEvaluations);
   CVodeGetNumErrTestFails(cv.mem, &res.failedSteps);
-  res.wallSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
+                const std::vector<double>& times, Recorder& out) {
+  NewmarkIntegrator nm(system, o.rtol, o.atol, o.massUpdateSteps);
+  const EvaluationStatus s0 = nm.start(0.0, y0);
+  if (s0 != EvaluationStatus::Ok) {
+    out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
+    return;
+  }
+  for (std::size_t k = 1; k < times.size() && out.res.status == SimulationStatus::Success; ++k) {
+    const double span = times[k] - times[k - 1];
+    const auto steps = static_cast<long>(std::ceil(span / o.step * (1 - 1e-12)));
+    const double h = span / static_cast<double>(std::max(steps, 1L));
+    for (long i = 0; i < steps; ++i) {
+      const double t = nm.time();
+      const StepStatus st = nm.step(h);
+      if (st == StepStatus::Ok) continue;
+      if (st == StepStatus::NotConverged) {
+        std::ostringstream m;
+        m << "the Newmark iteration did not converge in a step of " << h << " (shorten step)";
+        out.fail(SimulationStatus::IntegratorFailure, t, m.str());
+      } else if (st == StepStatus::SingularMass)
+        out.fail(SimulationStatus::SingularMass, t,
+                 Recorder::describe(EvaluationStatus::SingularMass));
+      else
+        out.fail(SimulationStatus::NonFinite, t, Recorder::describe(EvaluationStatus::NonFinite));
+      break;
+    }
+    if (out.res.status != SimulationStatus::Success) break;
+    if (!out.output(times[k], nm.state())) break;
+    if (o.progress) o.progress(times[k], times[k] / o.duration);
+  }
+  const NewmarkStatistics& s = nm.statistics();
+  out.res.steps = s.steps;
+  out.res.rhsEvaluations = s.evaluations;
+  out.res.failedSteps = 0;
+}
+
+} // namespace
+
+SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& o) {
+  if (!(o.duration > 0) || !std::isfinite(o.duration))
+    throw std::invalid_argument("simulation duration must be > 0");
+  if (o.outputInterval < 0 || !(o.rtol > 0) || !(o.atol > 0) || o.maxStep < 0 ||
+      o.massUpdateSteps < 0)
+    throw std::invalid_argument("simulation options: intervals, tolerances and steps must be "
+                                "positive");
+  if (o.integrator == IntegratorKind::Newmark && !(o.step > 0 && std::isfinite(o.step)))
+    throw std::invalid_argument("the Newmark integrator needs a step > 0");
+  if (y0.size() != system.stateSize() || !y0.allFinite())
+    throw std::invalid_argument("initial state: wrong size or non-finite");
+  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+  const auto nOut = static_cast<long>(std::floor(o.duration / dt * (1 + 1e-12)));
+  std::vector<double> times;
+  for (long k = 0; k <= nOut; ++k) times.push_back(static_cast<double>(k) * dt);
+  if (o.duration - times.back() > 1e-9 * o.duration) times.push_back(o.duration);
+
+  SimulationResult res;
+  Recorder out{system, res};
+  const auto start = std::chrono::steady_clock::now();
+  const EvaluationStatus s0 = out.record(0.0, y0);
+  if (s0 != EvaluationStatus::Ok) {
+    out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
+    return res;
+  }
+  if (o.integrator == IntegratorKind::Newmark)
+    runNewmark(system, y0, o, times, out);
+  else
+    runCvode(system, y0, o, times, out);
+  res.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   system.freezeMass(false);
   return res;
 }

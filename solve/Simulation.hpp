@@ -1,11 +1,13 @@
 #pragma once
-// Time integration of the coupled system by SUNDIALS CVODE (report: "a numerical integration
-// algorithm ... with a specified integration time interval"): Adams-Moulton with fixed-point
-// iteration (non-stiff, the report's choice) by default, BDF with Newton and a dense linear
-// solver as an option. Error control by relative and absolute tolerances, an optional maximum
-// step, output at a fixed print interval from CVODE's dense output (CV_NORMAL, stop time at the
-// end). Numerical failures come back as a status with the time and a message; no result ever
-// holds non-finite values.
+// Time integration of the coupled system (report: "a numerical integration algorithm ... with a
+// specified integration time interval"). By SUNDIALS CVODE: Adams-Moulton with fixed-point
+// iteration (non-stiff) by default, BDF with Newton and a dense linear solver as an option; error
+// control by relative and absolute tolerances, an optional maximum step, output at a fixed print
+// interval from CVODE's dense output (CV_NORMAL, stop time at the end). Or fixed-step Newmark
+// (solve/NewmarkIntegrator.hpp, the report's fixed interval): the step is the given one shortened
+// so that a whole number of steps fills each print interval; rtol/atol set its Newton test.
+// Numerical failures come back as a status with the time and a message; no result ever holds
+// non-finite values.
 
 #include "solve/CoupledSystem.hpp"
 
@@ -16,7 +18,7 @@
 
 namespace flexdyn::solve {
 
-enum class IntegratorKind { Adams, BDF };
+enum class IntegratorKind { Adams, BDF, Newmark };
 const char* toString(IntegratorKind k);
 
 struct SimulationOptions {
@@ -24,8 +26,9 @@ struct SimulationOptions {
   double outputInterval = 0; // print interval; 0: 100 intervals
   IntegratorKind integrator = IntegratorKind::Adams;
   double rtol = 1e-8, atol = 1e-10;
-  double maxStep = 0;       // 0: no limit
-  int massUpdateSteps = 0;  // 0: M(q) at every evaluation; k: refactor every k CVODE steps
+  double maxStep = 0;       // 0: no limit (CVODE)
+  double step = 0;          // Newmark: the fixed step (> 0)
+  int massUpdateSteps = 0;  // 0: M(q) at every evaluation; k: refactor every k steps
   /// Called at each output time with the fraction done (progress reports).
   std::function<void(double t, double fraction)> progress;
 };

@@ -60,9 +60,8 @@ SimulationSetup buildSimulation(const Scenario& s) {
     if (grid) {
       if (!sc) throw ScenarioError(at, key, "the station is rigid and has no grids: give point");
       if (!hasGrid(*sc, *grid))
-        throw ScenarioError(at, key,
-                            "grid " + std::to_string(*grid) + " is not in station component " +
-                                sc->name);
+        throw ScenarioError(
+            at, key, "grid " + std::to_string(*grid) + " is not in station component " + sc->name);
     } else if (la.stationModeCount() > 0) {
       throw ScenarioError(at, key, "a force on a flexible station must be at a grid");
     }
@@ -98,10 +97,9 @@ SimulationSetup buildSimulation(const Scenario& s) {
       throw ScenarioError(fs.historyAt, key + ".history", e.what());
     }
     forces.push_back(std::move(f));
-    out.forceLabels.push_back(key + " (" +
-                              (fs.grid ? "grid " + std::to_string(*fs.grid) : std::string("point")) +
-                              ", " + (fs.inertialAxes ? "inertial" : "station") + " axes, " +
-                              fs.history + ")");
+    out.forceLabels.push_back(
+        key + " (" + (fs.grid ? "grid " + std::to_string(*fs.grid) : std::string("point")) + ", " +
+        (fs.inertialAxes ? "inertial" : "station") + " axes, " + fs.history + ")");
   }
 
   // Appendages: hinge axes, damping, cuts, hinge torques.
@@ -134,8 +132,8 @@ SimulationSetup buildSimulation(const Scenario& s) {
 
   CoupledOptions co;
   co.motionDependentTerms = s.simulation.motionDependentTerms;
-  co.stationDamping = dampingOf(s.station.damping, la.stationModeCount(), s.station.dampingAt,
-                                "station.damping");
+  co.stationDamping =
+      dampingOf(s.station.damping, la.stationModeCount(), s.station.dampingAt, "station.damping");
   try {
     out.system = std::make_unique<CoupledSystem>(st, std::move(inputs), std::move(forces),
                                                  std::move(torques), co);
@@ -182,7 +180,10 @@ SimulationSetup buildSimulation(const Scenario& s) {
   const SimulationSpec& m = s.simulation;
   out.options.duration = m.duration;
   out.options.outputInterval = m.outputInterval;
-  out.options.integrator = m.integrator == "bdf" ? IntegratorKind::BDF : IntegratorKind::Adams;
+  out.options.integrator = m.integrator == "bdf"       ? IntegratorKind::BDF
+                           : m.integrator == "newmark" ? IntegratorKind::Newmark
+                                                       : IntegratorKind::Adams;
+  out.options.step = m.step;
   out.options.rtol = m.rtol;
   out.options.atol = m.atol;
   out.options.maxStep = m.maxStep;
@@ -209,8 +210,9 @@ SimulationSetup buildSimulation(const Scenario& s) {
         throw ScenarioError(spec.fileAt[i], key + "." + names[i],
                             std::to_string(mats[i].cols()) + " columns; expected " +
                                 std::to_string(cols) +
-                                (i < 3 ? " (the coordinates X of eq. 15)"
-                                       : i == 3 ? " (6 per applied force)" : " (a column)"));
+                                (i < 3    ? " (the coordinates X of eq. 15)"
+                                 : i == 3 ? " (6 per applied force)"
+                                          : " (a column)"));
       if (rows >= 0 && mats[i].rows() != rows)
         throw ScenarioError(spec.fileAt[i], key + "." + names[i],
                             std::to_string(mats[i].rows()) + " rows; the other matrices have " +

@@ -16,7 +16,8 @@ std::vector<double> numbers(TableReader& t, std::string_view k, bool scalarOk = 
   if (scalarOk && (n->is_integer() || n->is_floating_point()))
     return {asNumber(*n, t.key(k), t.file())};
   const auto* a = n->as_array();
-  if (!a) t.fail(k, scalarOk ? "expected a number or a list of numbers" : "expected a list of numbers");
+  if (!a)
+    t.fail(k, scalarOk ? "expected a number or a list of numbers" : "expected a list of numbers");
   std::vector<double> out;
   for (std::size_t i = 0; i < a->size(); ++i)
     out.push_back(asNumber(*a->get(i), t.key(k) + "[" + std::to_string(i + 1) + "]", t.file()));
@@ -112,7 +113,8 @@ void readAppendageSolverKeys(TableReader& t, AppendageSpec& a) {
     cut.grid = *g;
     cut.outboardAt = c.at("outboard");
     cut.outboard = integers(c, "outboard");
-    if (cut.outboard.empty()) c.fail("outboard", "missing or empty (the grids outboard of the cut)");
+    if (cut.outboard.empty())
+      c.fail("outboard", "missing or empty (the grids outboard of the cut)");
     c.finish();
     a.solver.cuts.push_back(std::move(cut));
   }
@@ -130,13 +132,22 @@ void readSolverSections(TableReader& top, Scenario& s) {
     m.outputInterval = positive(*t, "output_interval", 0.0);
     if (m.outputInterval > m.duration) t->fail("output_interval", "longer than the duration");
     if (auto i = t->optionalString("integrator")) {
-      if (*i != "adams" && *i != "bdf")
-        t->fail("integrator", "'" + *i + "': expected \"adams\" or \"bdf\"");
+      if (*i != "adams" && *i != "bdf" && *i != "newmark")
+        t->fail("integrator", "'" + *i + "': expected \"adams\", \"bdf\" or \"newmark\"");
       m.integrator = *i;
     }
     m.rtol = positive(*t, "rtol", m.rtol);
     m.atol = positive(*t, "atol", m.atol);
     m.maxStep = positive(*t, "max_step", 0.0, true);
+    m.step = positive(*t, "step", 0.0);
+    if (m.integrator == "newmark") {
+      if (!t->has("step")) t->fail("integrator", "\"newmark\" needs step (the fixed time step)");
+      if (t->has("max_step")) t->fail("max_step", "CVODE's limit: Newmark takes step");
+      if (m.step > m.duration) t->fail("step", "longer than the duration");
+    } else if (t->has("step")) {
+      t->fail("step",
+              "the fixed step of integrator = \"newmark\" (CVODE chooses its own: max_step)");
+    }
     if (auto k = t->optionalInteger("mass_update_steps")) {
       if (*k < 0) t->fail("mass_update_steps", "must be >= 0 (0: every evaluation)");
       m.massUpdateSteps = *k;
@@ -156,7 +167,8 @@ void readSolverSections(TableReader& top, Scenario& s) {
     const bool grid = t.has("grid"), point = t.has("point");
     if (grid && point) t.fail("point", "give grid or point, not both");
     if (!grid && !point)
-      throw ScenarioError(f.at, t.path(), "grid (a station grid) or point (rigid station) is required");
+      throw ScenarioError(f.at, t.path(),
+                          "grid (a station grid) or point (rigid station) is required");
     f.gridAt = t.at(grid ? "grid" : "point");
     f.grid = t.optionalInteger("grid");
     f.point = t.optionalVector3("point");
@@ -166,7 +178,8 @@ void readSolverSections(TableReader& top, Scenario& s) {
       f.inertialAxes = *axes == "inertial";
     }
     const auto F = t.optionalVector3("force"), T = t.optionalVector3("torque");
-    if (!F && !T) throw ScenarioError(f.at, t.path(), "force and/or torque ([x, y, z]) is required");
+    if (!F && !T)
+      throw ScenarioError(f.at, t.path(), "force and/or torque ([x, y, z]) is required");
     f.force = F.value_or(Eigen::Vector3d::Zero());
     f.torque = T.value_or(Eigen::Vector3d::Zero());
     if (auto h = t.optionalString("history")) f.history = *h;
@@ -202,8 +215,10 @@ void readSolverSections(TableReader& top, Scenario& s) {
       ai.hingeAngles = numbers(*sub, "hinge_angles");
       ai.hingeRates = numbers(*sub, "hinge_rates");
       if (sub->has("hinge_angles_deg")) {
-        if (!ai.hingeAngles.empty()) sub->fail("hinge_angles_deg", "give hinge_angles or hinge_angles_deg");
-        for (double d : numbers(*sub, "hinge_angles_deg")) ai.hingeAngles.push_back(d * M_PI / 180.0);
+        if (!ai.hingeAngles.empty())
+          sub->fail("hinge_angles_deg", "give hinge_angles or hinge_angles_deg");
+        for (double d : numbers(*sub, "hinge_angles_deg"))
+          ai.hingeAngles.push_back(d * M_PI / 180.0);
       }
       if (ai.hingeAngles.size() > a.hingeAxes.size())
         sub->fail(sub->has("hinge_angles") ? "hinge_angles" : "hinge_angles_deg",
@@ -237,7 +252,8 @@ void readSolverSections(TableReader& top, Scenario& s) {
         any = true;
       }
     }
-    if (!any) throw ScenarioError(l.at, t.path(), "give at least one of la, lb, lc, ld, le (CSV files)");
+    if (!any)
+      throw ScenarioError(l.at, t.path(), "give at least one of la, lb, lc, ld, le (CSV files)");
     t.finish();
     s.internalLoads.push_back(std::move(l));
   }

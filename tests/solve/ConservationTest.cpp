@@ -20,43 +20,9 @@ struct Drift {
 
 Drift run(bool motionDependent, solve::IntegratorKind kind, double rtol, double atol,
           double duration, long* steps = nullptr) {
-  const auto core = test::beamComponent("core", test::beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
-  const auto wing = test::beamComponent("wing", test::beamSpec(true, 0.25, 6.0, 8.0, 1.5), 3);
-  synth::StationModel st;
-  st.name = "core";
-  st.component = core;
-  st.modes = {6, 7, 8, 9};
-  const Eigen::Matrix3d toY =
-      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const synth::AppendageModel right{"right", wing, {0, 1, 2}, 11, {}, toY};
-  const synth::AppendageModel left{"left", wing, {0, 1, 2}, 1, {}, toY.transpose()};
-  std::vector<solve::AppendageInput> in{{right, {{1, 0, 0}}, std::nullopt, {}},
-                                        {left, {{0, 0, 1}, {1, 0, 0}}, std::nullopt, {}}};
-  solve::CoupledOptions o;
-  o.motionDependentTerms = motionDependent;
-  solve::CoupledSystem sys(st, in, {}, {}, o);
-
-  Eigen::VectorXd y = sys.restState();
-  const Eigen::Index nq = sys.nq();
-  y.head<3>() << 1.0, -2.0, 0.5;
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -1, 2).normalized()));
-  y.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
-  y.segment<3>(nq) << 0.05, -0.02, 0.01;     // v_o
-  y.segment<3>(nq + 3) << 0.02, -0.03, 0.05; // omega_o
-  for (Eigen::Index i = 0; i < 4; ++i) {     // station modes
-    y[7 + i] = 0.02 * (i + 1);
-    y[nq + 6 + i] = -0.01 * (i + 1);
-  }
-  for (std::size_t j = 0; j < 2; ++j) {
-    for (Eigen::Index k = 0; k < sys.hingeCount(j); ++k) {
-      y[sys.hingeOffset(j) + 1 + k] = 0.3 * static_cast<double>(k + 1);
-      y[nq + sys.hingeOffset(j) + k] = (j == 0 ? 0.1 : -0.15) * static_cast<double>(k + 1);
-    }
-    for (Eigen::Index k = 0; k < sys.modeCount(j); ++k) {
-      y[sys.modeOffset(j) + 1 + k] = 0.03 / static_cast<double>(k + 1);
-      y[nq + sys.modeOffset(j) + k] = 0.02 * static_cast<double>(j + 1);
-    }
-  }
+  test::FloatingStation fs = test::floatingStation(motionDependent);
+  solve::CoupledSystem& sys = *fs.system;
+  const Eigen::VectorXd& y = fs.y0;
 
   solve::SimulationOptions so;
   so.duration = duration;

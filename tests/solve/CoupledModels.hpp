@@ -5,6 +5,7 @@
 
 #include "fem/DeckReader.hpp"
 #include "fem/ModelGenerators.hpp"
+#include "solve/CoupledSystem.hpp"
 #include "synth/ComponentModeBuilder.hpp"
 #include "synth/ComponentModes.hpp"
 
@@ -102,6 +103,60 @@ inline synth::ComponentModes lumpedComponent(const std::string& name, int points
   }
   c.rigid = synth::rigidBodyProperties(c.mass, c.dofs, c.nodes);
   return c;
+}
+
+/// A free-floating flexible station (free-free beam, modes 6-9) with two hinged flexible
+/// appendages (a 1-axis hinge at grid 11, a 2-axis gimbal at grid 1; 3 cantilever modes each), no
+/// damping, no force, and a state with position, attitude, body rates, hinge angles and rates and
+/// modal initial conditions (FORMULATION.md "Invariants the tests rely on").
+struct FloatingStation {
+  std::unique_ptr<solve::CoupledSystem> system;
+  Eigen::VectorXd y0;
+};
+
+inline FloatingStation floatingStation(bool motionDependent) {
+  const auto core = beamComponent("core", beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
+  const auto wing = beamComponent("wing", beamSpec(true, 0.25, 6.0, 8.0, 1.5), 3);
+  synth::StationModel st;
+  st.name = "core";
+  st.component = core;
+  st.modes = {6, 7, 8, 9};
+  const Eigen::Matrix3d toY =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const synth::AppendageModel right{"right", wing, {0, 1, 2}, 11, {}, toY};
+  const synth::AppendageModel left{"left", wing, {0, 1, 2}, 1, {}, toY.transpose()};
+  std::vector<solve::AppendageInput> in{{right, {{1, 0, 0}}, std::nullopt, {}},
+                                        {left, {{0, 0, 1}, {1, 0, 0}}, std::nullopt, {}}};
+  solve::CoupledOptions o;
+  o.motionDependentTerms = motionDependent;
+  FloatingStation out;
+  out.system =
+      std::make_unique<solve::CoupledSystem>(st, in, std::vector<solve::StationForce>{},
+                                             std::vector<std::vector<solve::ForceHistory>>{}, o);
+  const solve::CoupledSystem& sys = *out.system;
+  Eigen::VectorXd y = sys.restState();
+  const Eigen::Index nq = sys.nq();
+  y.head<3>() << 1.0, -2.0, 0.5;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -1, 2).normalized()));
+  y.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
+  y.segment<3>(nq) << 0.05, -0.02, 0.01;     // v_o
+  y.segment<3>(nq + 3) << 0.02, -0.03, 0.05; // omega_o
+  for (Eigen::Index i = 0; i < 4; ++i) {     // station modes
+    y[7 + i] = 0.02 * static_cast<double>(i + 1);
+    y[nq + 6 + i] = -0.01 * static_cast<double>(i + 1);
+  }
+  for (std::size_t j = 0; j < 2; ++j) {
+    for (Eigen::Index k = 0; k < sys.hingeCount(j); ++k) {
+      y[sys.hingeOffset(j) + 1 + k] = 0.3 * static_cast<double>(k + 1);
+      y[nq + sys.hingeOffset(j) + k] = (j == 0 ? 0.1 : -0.15) * static_cast<double>(k + 1);
+    }
+    for (Eigen::Index k = 0; k < sys.modeCount(j); ++k) {
+      y[sys.modeOffset(j) + 1 + k] = 0.03 / static_cast<double>(k + 1);
+      y[nq + sys.modeOffset(j) + k] = 0.02 * static_cast<double>(j + 1);
+    }
+  }
+  out.y0 = y;
+  return out;
 }
 
 } // namespace flexdyn::test

@@ -129,6 +129,11 @@ TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
                     .string(),
                 ".*hist.toml:[0-9]+:[0-9]+: force\\[1\\]\\.history: ");
   expectFailure(
+      variant("newmark.toml", "integrator = \"adams\"", "integrator = \"newmark\"").string(),
+      ".*newmark.toml:[0-9]+:[0-9]+: simulation\\.integrator: \"newmark\" needs step");
+  expectFailure(variant("step.toml", "rtol = 1e-10", "rtol = 1e-10\nstep = 0.01").string(),
+                ".*step.toml:[0-9]+:[0-9]+: simulation\\.step: the fixed step of integrator");
+  expectFailure(
       variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
       ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
 }

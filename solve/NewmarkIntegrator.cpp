@@ -1,0 +1,146 @@
+#include "solve/NewmarkIntegrator.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <stdexcept>
+
+namespace flexdyn::solve {
+
+namespace {
+
+constexpr int maxIterations = 10;
+constexpr double newtonTolerance = 1.0; // weighted RMS of the last correction
+
+StepStatus statusOf(EvaluationStatus e) {
+  return e == EvaluationStatus::SingularMass ? StepStatus::SingularMass : StepStatus::NonFinite;
+}
+
+} // namespace
+
+NewmarkIntegrator::NewmarkIntegrator(CoupledSystem& system, double rtol, double atol,
+                                     int massUpdateSteps)
+    : sys_(system), rtol_(rtol), atol_(atol), massUpdateSteps_(massUpdateSteps), nq_(system.nq()),
+      nu_(system.nu()) {
+  if (!(rtol > 0) || !(atol > 0) || massUpdateSteps < 0)
+    throw std::invalid_argument("Newmark: tolerances must be > 0 and mass_update_steps >= 0");
+  k_ = system.speedStiffness();
+  d_ = system.speedDamping();
+  const Eigen::Index n = system.stateSize();
+  y_ = yd_ = yNew_ = ydNew_ = Eigen::VectorXd::Zero(n);
+  u_ = g_ = du_ = Eigen::VectorXd::Zero(nu_);
+  M_ = P_ = Eigen::MatrixXd::Zero(nu_, nu_);
+  S_ = Eigen::MatrixXd::Identity(nu_, nu_);
+  llt_.emplace(S_);
+}
+
+EvaluationStatus NewmarkIntegrator::start(double t, const Eigen::VectorXd& y) {
+  if (y.size() != sys_.stateSize()) throw std::invalid_argument("Newmark: state size");
+  sys_.freezeMass(false);
+  t_ = t;
+  y_ = y;
+  matrixValid_ = false;
+  ++stats_.evaluations;
+  return sys_.derivatives(t, y_.data(), yd_.data());
+}
+
+void NewmarkIntegrator::positions(double h) {
+  const double* qn = y_.data();
+  const double* un = y_.data() + nq_;
+  const double* u1 = yNew_.data() + nq_;
+  double* q = yNew_.data();
+  for (int i = 0; i < 3; ++i) q[i] = qn[i] + 0.5 * h * (un[i] + u1[i]); // R_o' = v_o (N)
+  // Attitude: rotate by the mean body rate over the step, q' = 1/2 q (x) (0, omega) (eq. 7).
+  const Eigen::Vector3d phi =
+      0.5 * h * Eigen::Vector3d(un[3] + u1[3], un[4] + u1[4], un[5] + u1[5]);
+  const double angle = phi.norm();
+  const double s = angle > 1e-8 ? std::sin(0.5 * angle) / angle : 0.5 - angle * angle / 48.0;
+  const Eigen::Quaterniond dq(std::cos(0.5 * angle), s * phi.x(), s * phi.y(), s * phi.z());
+  const Eigen::Quaterniond qa = (Eigen::Quaterniond(qn[3], qn[4], qn[5], qn[6]) * dq).normalized();
+  q[3] = qa.w();
+  q[4] = qa.x();
+  q[5] = qa.y();
+  q[6] = qa.z();
+  for (Eigen::Index i = 6; i < nu_; ++i) q[i + 1] = qn[i + 1] + 0.5 * h * (un[i] + u1[i]);
+}
+
+bool NewmarkIntegrator::updateMatrix(double h) {
+  sys_.massMatrix(yNew_.data(), M_);
+  for (int a = 0; a < 6; ++a)
+    if (sys_.rigidLocked(a)) { // the speed stays zero: an identity row
+      M_.row(a).setZero();
+      M_.col(a).setZero();
+      M_(a, a) = 1.0;
+    }
+  S_ = M_;
+  S_.diagonal().array() += 0.5 * h * d_.array() + 0.25 * h * h * k_.array();
+  llt_->compute(S_);
+  ++stats_.matrixUpdates;
+  if (llt_->info() != Eigen::Success) return false;
+  P_ = M_;
+  llt_->solveInPlace(P_);
+  hMatrix_ = h;
+  matrixValid_ = true;
+  return true;
+}
+
+double NewmarkIntegrator::weightedNorm(const Eigen::VectorXd& du) const {
+  double s = 0;
+  for (Eigen::Index i = 0; i < nu_; ++i) {
+    const double w = du[i] / (rtol_ * std::abs(u_[i]) + atol_);
+    s += w * w;
+  }
+  return std::sqrt(s / static_cast<double>(std::max<Eigen::Index>(nu_, 1)));
+}
+
+StepStatus NewmarkIntegrator::step(double h) {
+  if (!(h > 0)) throw std::invalid_argument("Newmark: step must be > 0");
+  if (massUpdateSteps_ > 0) sys_.freezeMass(stats_.steps % massUpdateSteps_ != 0);
+  const auto un = y_.tail(nu_);
+  const auto an = yd_.tail(nu_);
+  bool refreshed = false;
+  if (!matrixValid_ || std::abs(h - hMatrix_) > 1e-9 * h) { // h: print intervals round it
+    yNew_.tail(nu_) = un + h * an;
+    positions(h);
+    if (!updateMatrix(h)) return StepStatus::SingularMass;
+    refreshed = true;
+  }
+  // Predictor: the step of the linearised equations (exact for the modal oscillators, however
+  // large h omega), G(u_n + du) ~ M^-1 (S du - h M a_n + h^2/2 K u_n) = 0.
+  g_ = (0.5 * h * h) * (k_.array() * un.array()).matrix();
+  llt_->solveInPlace(g_);
+  du_.noalias() = P_ * an;
+  u_ = un + h * du_ - g_;
+  double previous = 0;
+  for (int it = 0; it < maxIterations; ++it) {
+    yNew_.tail(nu_) = u_;
+    positions(h);
+    ++stats_.evaluations;
+    ++stats_.iterations;
+    const EvaluationStatus st = sys_.derivatives(t_ + h, yNew_.data(), ydNew_.data());
+    if (st != EvaluationStatus::Ok) return statusOf(st);
+    g_ = u_ - un - (0.5 * h) * (an + ydNew_.tail(nu_));
+    du_.noalias() = -P_ * g_;
+    const double norm = weightedNorm(du_);
+    if (!std::isfinite(norm)) return StepStatus::NonFinite;
+    if (norm <= newtonTolerance) { // accept the evaluated iterate with its own a
+      y_.swap(yNew_);
+      yd_.swap(ydNew_);
+      t_ += h;
+      ++stats_.steps;
+      // A matrix gone stale (the configuration has moved on) shows as slower contraction.
+      if (it >= 2 || (it == 1 && norm > 0.02 * previous)) matrixValid_ = false;
+      return StepStatus::Ok;
+    }
+    if (it > 0 && norm > 0.5 * previous && !refreshed) { // slow contraction: refresh here
+      if (!updateMatrix(h)) return StepStatus::SingularMass;
+      refreshed = true;
+      du_.noalias() = -P_ * g_;
+    }
+    previous = norm;
+    u_ += du_;
+  }
+  matrixValid_ = false;
+  return StepStatus::NotConverged;
+}
+
+} // namespace flexdyn::solve

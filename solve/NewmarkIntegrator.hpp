@@ -1,0 +1,70 @@
+#pragma once
+// Fixed-step Newmark (beta = 1/4, gamma = 1/2, average acceleration) for the coupled system: the
+// trapezoidal rule on its first-order form,
+//   u_n+1 = u_n + h/2 (a_n + a_n+1),   a = M(q)^-1 r(t, q, u)   (CoupledSystem::derivatives),
+//   q_n+1 = q_n + h/2 (u_n + u_n+1),   attitude: q_n+1 = q_n (x) exp(h/2 (omega_n + omega_n+1) /
+//   2),
+// which is the report's "specified integration time interval" and the direct transient's scheme
+// (solve/DirectTransient.hpp) on the same equations: second order, unconditionally stable, no
+// numerical damping (a linear undamped system keeps its energy exactly). A mode the step does not
+// resolve (h omega > 1) stays bounded with its period lengthened, its quasi-static response right.
+//
+// Each step solves G(u) = u - u_n - h/2 (a_n + a(q(u), u)) = 0 by modified Newton with
+//   dG/du ~ M^-1 S,  S = M + h/2 D + h^2/4 K   (K, D: the modal stiffness and damping),
+// i.e. du = -P G with P = S^-1 M, formed at one configuration and kept while the iteration
+// converges fast (refreshed when it does not, or when h changes). The iteration stops when the
+// weighted RMS of du (weights 1 / (rtol |u| + atol)) is below 0.1; the evaluated iterate is
+// accepted with its own a, so a_n+1 = F(y_n+1) exactly. No heap allocation per step.
+
+#include "solve/CoupledSystem.hpp"
+
+#include <Eigen/Dense>
+#include <optional>
+
+namespace flexdyn::solve {
+
+enum class StepStatus { Ok, NotConverged, SingularMass, NonFinite };
+
+struct NewmarkStatistics {
+  long steps = 0, evaluations = 0, iterations = 0, matrixUpdates = 0;
+};
+
+class NewmarkIntegrator {
+public:
+  /// rtol, atol weight the Newton test; massUpdateSteps > 0 freezes M in the evaluations for that
+  /// many steps (the report's option, as with CVODE). Throws std::invalid_argument for bad values.
+  NewmarkIntegrator(CoupledSystem& system, double rtol, double atol, int massUpdateSteps = 0);
+  NewmarkIntegrator(const NewmarkIntegrator&) = delete;
+  NewmarkIntegrator& operator=(const NewmarkIntegrator&) = delete;
+
+  /// Sets the state (t, y) and evaluates a there.
+  EvaluationStatus start(double t, const Eigen::VectorXd& y);
+  /// Advances one step of size h > 0. On failure the state is left at the last step.
+  StepStatus step(double h);
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& state() const { return y_; }
+  const NewmarkStatistics& statistics() const { return stats_; }
+
+private:
+  /// q_n+1 from q_n and the mean speed (y_ holds step n, yNew_ receives q and u).
+  void positions(double h);
+  /// P = S^-1 M at yNew_; false if S is not positive definite.
+  bool updateMatrix(double h);
+  double weightedNorm(const Eigen::VectorXd& du) const;
+
+  CoupledSystem& sys_;
+  double rtol_, atol_;
+  int massUpdateSteps_;
+  Eigen::Index nq_, nu_;
+  double t_ = 0, hMatrix_ = 0;
+  bool matrixValid_ = false;
+  Eigen::VectorXd k_, d_;                 // per speed
+  Eigen::VectorXd y_, yd_, yNew_, ydNew_; // state and its derivative, step n and iterate
+  Eigen::VectorXd u_, g_, du_;
+  Eigen::MatrixXd M_, S_, P_;
+  std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>> llt_; // factors S_ in place
+  NewmarkStatistics stats_;
+};
+
+} // namespace flexdyn::solve

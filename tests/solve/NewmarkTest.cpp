@@ -1,0 +1,166 @@
+// The fixed-step Newmark integrator of the coupled system (solve/NewmarkIntegrator.hpp) against
+// independent references: CVODE Adams at rtol 1e-12 for second-order convergence on the hinged,
+// free-floating station (nonlinear, large hinge angles); the exact energy conservation of the
+// trapezoidal rule on a linear undamped system with modes far above 1 / h (unconditional
+// stability); no heap allocation per step; whole steps per print interval; bad options.
+#include "AllocationCounter.hpp"
+#include "CoupledModels.hpp"
+
+#include "solve/NewmarkIntegrator.hpp"
+#include "solve/Simulation.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+
+using namespace flexdyn;
+
+namespace {
+
+solve::SimulationOptions newmark(double duration, double step, double outputInterval) {
+  solve::SimulationOptions o;
+  o.duration = duration;
+  o.outputInterval = outputInterval;
+  o.integrator = solve::IntegratorKind::Newmark;
+  o.step = step;
+  o.rtol = 1e-12; // the Newton test: iteration error far below the discretisation error
+  o.atol = 1e-14;
+  return o;
+}
+
+} // namespace
+
+TEST(Newmark, ConvergesAtSecondOrderOnTheHingedFloatingStation) {
+  test::FloatingStation fs = test::floatingStation(false);
+  solve::SimulationOptions ref;
+  ref.duration = 2.0;
+  ref.outputInterval = 2.0;
+  ref.rtol = 1e-12;
+  ref.atol = 1e-14;
+  const solve::SimulationResult a = solve::simulate(*fs.system, fs.y0, ref);
+  ASSERT_EQ(a.status, solve::SimulationStatus::Success) << a.message;
+  const Eigen::VectorXd& yRef = a.states.back();
+  ASSERT_GT(std::abs(yRef[fs.system->hingeOffset(0) + 1] - fs.y0[fs.system->hingeOffset(0) + 1]),
+            0.1); // the hinge really turned
+
+  std::vector<double> err;
+  for (double h : {0.04, 0.02, 0.01}) {
+    const solve::SimulationResult r = solve::simulate(*fs.system, fs.y0, newmark(2.0, h, 2.0));
+    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+    err.push_back((r.states.back() - yRef).cwiseAbs().maxCoeff());
+    std::printf("Newmark h = %.3f: %ld steps, %ld evaluations, max |y - y_ref| = %.3e\n", h,
+                r.steps, r.rhsEvaluations, err.back());
+  }
+  for (std::size_t k = 1; k < err.size(); ++k) { // trapezoidal rule: error ~ h^2
+    const double order = std::log2(err[k - 1] / err[k]);
+    EXPECT_NEAR(order, 2.0, 0.15) << "h halved " << k << " times";
+  }
+}
+
+TEST(Newmark, MomentaAndEnergyDriftShrinkWithTheSquareOfTheStep) {
+  // The free-floating station over 20 s: the trapezoidal rule does not conserve the momenta of
+  // the nonlinear system exactly, but its drift is a discretisation error, O(h^2).
+  test::FloatingStation fs = test::floatingStation(false);
+  solve::CoupledSystem& sys = *fs.system;
+  const Eigen::Vector3d P0 = sys.linearMomentum(fs.y0);
+  const Eigen::Vector3d c0 = sys.centreOfMass(fs.y0);
+  const Eigen::Vector3d H0 = sys.angularMomentum(fs.y0, c0);
+  const double E0 = sys.energy(fs.y0);
+  std::vector<double> dP, dH, dE;
+  for (double h : {0.02, 0.01}) {
+    const solve::SimulationResult r = solve::simulate(sys, fs.y0, newmark(20.0, h, 1.0));
+    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+    double p = 0, a = 0, e = 0;
+    for (std::size_t k = 0; k < r.time.size(); ++k) {
+      const Eigen::Vector3d c = c0 + r.time[k] * P0 / sys.totalMass();
+      p = std::max(p, (sys.linearMomentum(r.states[k]) - P0).norm() / P0.norm());
+      a = std::max(a, (sys.angularMomentum(r.states[k], c) - H0).norm() / H0.norm());
+      e = std::max(e, std::abs(sys.energy(r.states[k]) - E0) / E0);
+    }
+    dP.push_back(p);
+    dH.push_back(a);
+    dE.push_back(e);
+    std::printf("Newmark h = %.2f, 20 s: |dP|/|P| = %.2e, |dH|/|H| = %.2e, |dE|/E = %.2e\n", h, p,
+                a, e);
+  }
+  EXPECT_LT(dH[0], 1e-3);
+  EXPECT_LT(dE[0], 1e-3);
+  EXPECT_GT(dH[0] / dH[1], 3.0);
+  EXPECT_GT(dE[0] / dE[1], 3.0);
+  EXPECT_LT(dP[1], std::max(dP[0], 1e-12) * 1.01); // no growth with a shorter step
+}
+
+TEST(Newmark, KeepsTheEnergyOfALinearSystemWithModesFarAboveTheStep) {
+  // Station held in inertial space (every rigid speed locked), fixed flexible appendages, no
+  // damping: M constant, K diagonal, so the trapezoidal rule conserves the energy exactly
+  // (Newmark beta = 1/4, gamma = 1/2) whatever h omega; the step here leaves the top system
+  // mode at h omega > 5.
+  const auto core = test::beamComponent("core", test::beamSpec(false, 2.0, 60.0, 20.0, 1.5), 12);
+  const auto wing = test::beamComponent("wing", test::beamSpec(true, 1.0, 6.0, 8.0, 1.5), 4);
+  synth::StationModel st;
+  st.name = "core";
+  st.component = core;
+  st.modes = {6, 7, 8, 9, 10, 11};
+  st.rigidDofs = {false, false, false, false, false, false};
+  const Eigen::Matrix3d toY =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<solve::AppendageInput> in{
+      {{"right", wing, {0, 1, 2, 3}, 11, {}, toY}, {}, std::nullopt, {}},
+      {{"left", wing, {0, 1, 2, 3}, 1, {}, toY.transpose()}, {}, std::nullopt, {}}};
+  solve::CoupledSystem sys(st, in, {}, {});
+  Eigen::VectorXd y = sys.restState();
+  const Eigen::Index nq = sys.nq(), nu = sys.nu(), ne = nu - 6;
+  for (Eigen::Index i = 6; i < nu; ++i) {
+    y[i + 1] = 0.01 * std::cos(static_cast<double>(i));
+    y[nq + i] = 0.05 * std::sin(static_cast<double>(i));
+  }
+  // Independent: the system frequencies of the elastic block, (K, M) dense.
+  const Eigen::MatrixXd M = sys.massMatrix(y).bottomRightCorner(ne, ne);
+  const Eigen::MatrixXd K = sys.speedStiffness().tail(ne).asDiagonal();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
+  const double wMax = std::sqrt(eig.eigenvalues().maxCoeff());
+  const double h = 5.5 / wMax;
+
+  const double E0 = sys.energy(y);
+  const solve::SimulationResult r = solve::simulate(sys, y, newmark(400 * h, h, 40 * h));
+  ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+  double drift = 0;
+  for (const Eigen::VectorXd& yk : r.states)
+    drift = std::max(drift, std::abs(sys.energy(yk) - E0) / E0);
+  std::printf("h omega_max = 5.5, 400 steps: |dE|/E = %.2e\n", drift);
+  EXPECT_LT(drift, 1e-10);
+  EXPECT_GT((r.states.back() - y).norm(), 0.01); // it moved
+  for (const Eigen::VectorXd& yk : r.states) EXPECT_EQ(yk.segment(nq, 6).norm(), 0.0);
+}
+
+TEST(Newmark, StepsWithoutHeapAllocation) {
+  test::FloatingStation fs = test::floatingStation(false);
+  solve::NewmarkIntegrator nm(*fs.system, 1e-8, 1e-10);
+  ASSERT_EQ(nm.start(0.0, fs.y0), solve::EvaluationStatus::Ok);
+  for (int k = 0; k < 3; ++k) ASSERT_EQ(nm.step(0.01), solve::StepStatus::Ok);
+  const long before = test::allocationCount();
+  for (int k = 0; k < 20; ++k) // alternating steps: the iteration matrix is rebuilt each time
+    ASSERT_EQ(nm.step(k % 2 ? 0.01 : 0.011), solve::StepStatus::Ok);
+  EXPECT_EQ(test::allocationCount() - before, 0);
+  EXPECT_GE(nm.statistics().matrixUpdates, 20);
+}
+
+TEST(Newmark, FillsEachPrintIntervalWithWholeSteps) {
+  test::FloatingStation fs = test::floatingStation(false);
+  const solve::SimulationResult r = solve::simulate(*fs.system, fs.y0, newmark(1.0, 0.03, 0.1));
+  ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+  EXPECT_EQ(r.steps, 40); // 4 steps of 0.025 per interval
+  ASSERT_EQ(r.time.size(), 11u);
+  EXPECT_NEAR(r.time.back(), 1.0, 1e-15);
+}
+
+TEST(Newmark, RejectsABadStep) {
+  test::FloatingStation fs = test::floatingStation(false);
+  EXPECT_THROW(solve::simulate(*fs.system, fs.y0, newmark(1.0, 0.0, 0.1)), std::invalid_argument);
+  EXPECT_THROW(solve::simulate(*fs.system, fs.y0, newmark(1.0, -0.01, 0.1)), std::invalid_argument);
+  solve::NewmarkIntegrator nm(*fs.system, 1e-8, 1e-10);
+  ASSERT_EQ(nm.start(0.0, fs.y0), solve::EvaluationStatus::Ok);
+  EXPECT_THROW(nm.step(0.0), std::invalid_argument);
+  EXPECT_THROW(solve::NewmarkIntegrator(*fs.system, 0.0, 1e-10), std::invalid_argument);
+}
