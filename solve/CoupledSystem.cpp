@@ -175,8 +175,6 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
     p.Omega.setZero();
     p.Gdot.setZero();
     p.W.resize(6, S_);
-    p.W.topRows(3).noalias() = p.A.transpose() * p.B.topRows(3);
-    p.W.bottomRows(3).noalias() = p.A.transpose() * p.B.bottomRows(3);
     p.X.resize(6, S_);
     p.Y.resize(p.n, S_);
     p.z.setZero();
@@ -264,6 +262,8 @@ bool CoupledSystem::setUpLowRank() {
   if (nw_ > 0) capLu_.emplace(Cap_);
   wv_ = Eigen::VectorXd::Zero(nw_);
   sv_ = Eigen::VectorXd::Zero(nw_);
+  capT_ = Eigen::VectorXd::Zero(nw_);
+  capR_ = Eigen::VectorXd::Zero(nw_);
   capFactored_ = false;
   return true;
 }
@@ -303,17 +303,51 @@ EvaluationStatus CoupledSystem::prepareLowRank(const double* y, bool allowFrozen
     if (p.nh == 0) continue;
     hingeBlock(p);
     dQ_.block(p.wRow, p.wRow, p.nw, p.nw) = p.Q - p.Q0;
-    // Capacitance rows of this part: I + dQ_J C(rows J, :).
-    Cap_.middleRows(p.wRow, p.nw).noalias() =
-        dQ_.block(p.wRow, p.wRow, p.nw, p.nw).lazyProduct(C_.middleRows(p.wRow, p.nw));
   }
+  if (!capFactored_ || capStale_) return factorCapacitance();
+  return EvaluationStatus::Ok;
+}
+
+EvaluationStatus CoupledSystem::factorCapacitance() {
+  for (const Part& p : parts_) // rows of part J: dQ_J C(rows J, :)
+    if (p.nh > 0)
+      Cap_.middleRows(p.wRow, p.nw).noalias() =
+          dQ_.block(p.wRow, p.wRow, p.nw, p.nw) * C_.middleRows(p.wRow, p.nw);
   Cap_.diagonal().array() += 1.0;
   capLu_->compute(Cap_);
+  capStale_ = false;
   // det M(theta) = det M_c det(I + dQ C): a vanishing pivot is a singular mass matrix.
   const auto piv = capLu_->matrixLU().diagonal().cwiseAbs();
   const double lo = piv.minCoeff(), hi = piv.maxCoeff();
   capFactored_ = std::isfinite(hi) && lo > 1e-12 * hi;
   return capFactored_ ? EvaluationStatus::Ok : EvaluationStatus::SingularMass;
+}
+
+EvaluationStatus CoupledSystem::solveCapacitance(const Eigen::VectorXd& s, Eigen::VectorXd& x) {
+  // (I + dQ C) x = s with the factor of a nearby configuration and iterative refinement: while
+  // the hinge angles have moved little one or two corrections reach round-off; refinement that
+  // contracts slowly, or a start too far off for three corrections, renews the factor at once (a
+  // second correction renews it at the next evaluation).
+  x = capLu_->solve(s);
+  double previous = 0;
+  for (int k = 0;; ++k) {
+    capT_.noalias() = C_ * x;
+    applyBlocks(capT_, capR_);
+    capR_ += x; // (I + dQ C) x
+    const double scale = std::max(s.norm(), capR_.norm());
+    capR_ = s - capR_;
+    const double r = capR_.norm();
+    if (r <= 1e-13 * scale) return EvaluationStatus::Ok;
+    if (k == 3 || (k == 0 && r > 1e-7 * scale) || (k > 0 && r > 0.01 * previous)) {
+      const EvaluationStatus st = factorCapacitance();
+      if (st == EvaluationStatus::Ok) x = capLu_->solve(s);
+      return st;
+    }
+    if (k >= 1) capStale_ = true;
+    previous = r;
+    capT_ = capLu_->solve(capR_);
+    x += capT_;
+  }
 }
 
 void CoupledSystem::applyBlocks(const Eigen::VectorXd& w, Eigen::VectorXd& s) const {
@@ -352,10 +386,8 @@ void CoupledSystem::kinematics(Part& p, const double* q, const double* u) {
       for (Eigen::Index j = 0; j < k; ++j) // dg_j/dth_k = g_j x g_k (k > j)
         p.Gdot += p.g.col(j).cross(p.g.col(k)) * (thd[j] * thd[k]);
     }
-    p.W.topRows(3).noalias() = p.A.transpose() * p.B.topRows(3);
-    p.W.bottomRows(3).noalias() = p.A.transpose() * p.B.bottomRows(3);
   }
-  p.z.noalias() = p.W.lazyProduct(ust); // [a0; b0]
+  p.z = interfaceMotion(p, ust); // [a0; b0]
   const Eigen::Vector3d a0 = p.z.head<3>(), b0 = p.z.tail<3>();
   p.z.tail<3>() += p.Omega; // b = A^T(omega + Phi_r xi_s') + G theta'
   p.p.noalias() = p.Mrr * p.z;
@@ -365,10 +397,22 @@ void CoupledSystem::kinematics(Part& p, const double* q, const double* u) {
   p.zdv.tail<3>() = -p.Omega.cross(b0) + p.Gdot;
 }
 
+Vector6d CoupledSystem::interfaceMotion(const Part& p,
+                                        const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  const Vector6d bx = p.B.lazyProduct(x.head(S_)); // W x = diag(A^T, A^T) B x
+  Vector6d w;
+  w.head<3>().noalias() = p.A.transpose() * bx.head<3>();
+  w.tail<3>().noalias() = p.A.transpose() * bx.tail<3>();
+  return w;
+}
+
 void CoupledSystem::addAppendageMass(const Part& p, Eigen::MatrixXd& M) const {
   // M += Z^T Mz Z with Z = [A^T B, [0; G], 0; 0, 0, I] (station, hinge, modal columns).
+  Eigen::MatrixXd& W = const_cast<Eigen::MatrixXd&>(p.W);
   Eigen::MatrixXd& X = const_cast<Eigen::MatrixXd&>(p.X);
   Eigen::MatrixXd& Y = const_cast<Eigen::MatrixXd&>(p.Y);
+  W.topRows(3).noalias() = p.A.transpose() * p.B.topRows(3);
+  W.bottomRows(3).noalias() = p.A.transpose() * p.B.bottomRows(3);
   X.noalias() = p.Mrr.lazyProduct(p.W);
   M.topLeftCorner(S_, S_).noalias() += p.W.transpose().lazyProduct(X);
   if (p.n > 0) {
@@ -454,9 +498,11 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
       Vector6d s = wab;
       s.head<3>() += p.Omega.cross(f);
       s.tail<3>() += p.Omega.cross(tau);
-      rhs_.head(S_).noalias() -= p.W.transpose().lazyProduct(s);
-      const Eigen::Vector3d a0 = p.W.topRows(3).lazyProduct(uS_.head(S_));
-      const Eigen::Vector3d b0 = p.W.bottomRows(3).lazyProduct(uS_.head(S_));
+      Vector6d Rs; // W^T s = B^T diag(A, A) s
+      Rs.head<3>().noalias() = p.A * s.head<3>();
+      Rs.tail<3>().noalias() = p.A * s.tail<3>();
+      rhs_.head(S_).noalias() -= p.B.transpose().lazyProduct(Rs);
+      const Eigen::Vector3d a0 = p.z.head<3>(), b0 = p.z.tail<3>() - p.Omega;
       const double* thd = uS_.data() + p.hU;
       for (Eigen::Index k = 0; k < p.nh; ++k) {
         const Eigen::Vector3d gk = p.g.col(k);
@@ -511,7 +557,8 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
     if (nw_ > 0) {
       wv_.noalias() = E_ * udS_;
       applyBlocks(wv_, sv_);
-      wv_ = capLu_->solve(sv_);
+      const EvaluationStatus cs = solveCapacitance(sv_, wv_);
+      if (cs != EvaluationStatus::Ok) return cs;
       udS_.noalias() -= H_ * wv_;
     }
   } else {
@@ -547,7 +594,7 @@ Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv
   // Figure 5: -(d/dt p + b x p) and -(d/dt tau + b x tau + a x f), p = Mz z, z' = Z u' + Z' u.
   const Matrix6d Mrr = inv.Mz.topLeftCorner<6, 6>();
   const auto Lt = inv.Mz.topRightCorner(6, p.n); // L^T; rows only for a part (partInvariants)
-  Vector6d zd = p.W.lazyProduct(udS_.head(S_));
+  Vector6d zd = interfaceMotion(p, udS_);
   for (Eigen::Index k = 0; k < p.nh; ++k) zd.tail<3>() += p.g.col(k) * udS_[p.hU + k];
   zd += p.zdv;
   Vector6d mom = Mrr * p.z;

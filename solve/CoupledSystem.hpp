@@ -26,8 +26,10 @@
 //   M(theta) = M_c + sum_J E_J^T dQ_J(theta) E_J,  dQ_J = T_J^T Mz_J T_J - (same at theta = 0),
 // where M_c = M(0) (station, fixed appendages, modal blocks: constant) is factorised and inverted
 // once by the constructor, with H = M_c^-1 E^T and C = E M_c^-1 E^T. Each evaluation forms the
-// dQ_J (6 + nh + n square), the capacitance I + dQ C (sum over hinged appendages of 6 + nh + n)
-// and solves by Woodbury: u' = M_c^-1 r - H (I + dQ C)^-1 dQ E M_c^-1 r. With no hinged
+// dQ_J (6 + nh + n square) and solves by Woodbury, u' = M_c^-1 r - H (I + dQ C)^-1 dQ E M_c^-1 r,
+// the capacitance I + dQ C (sum over hinged appendages of 6 + nh + n) by the LU of a nearby
+// configuration and iterative refinement to round-off (the LU renewed when refinement slows,
+// singularity checked at every renewal). With no hinged
 // appendage M is constant and u' = M_c^-1 r. (If M(0) is singular the constructor keeps the
 // direct path: M rebuilt and factorised by an in-place Cholesky, Eigen::LLT<Ref>.) All storage is
 // allocated by the constructor: derivatives() allocates nothing (tests/solve/CoupledSystemTest.cpp
@@ -188,7 +190,7 @@ private:
     Eigen::Matrix3d A;             // A_J = C_SJ C_J(theta), appendage -> S
     Eigen::Matrix<double, 3, 3> g; // hinge axes in appendage axes (columns, nh used)
     Eigen::Vector3d Omega, Gdot;   // G theta', G' theta'
-    Eigen::MatrixXd W, X, Y;       // A^T B (6 x S), Mrr W, Lm W
+    Eigen::MatrixXd W, X, Y;       // A^T B (6 x S), Mrr W, Lm W (addAppendageMass)
     Vector6d z, p, zdv;            // [a; b], [f; tau], (Z' u)_ab
     // Woodbury form (hinged parts): rows of E, Q(theta) = T^T Mz T and Q(0).
     Eigen::Index wRow = 0, nw = 0;
@@ -196,6 +198,8 @@ private:
   };
 
   void kinematics(Part& p, const double* q, const double* u);
+  /// W x = [A^T (B x)_t; A^T (B x)_r]: the interface motion of the station speeds x (first S).
+  Vector6d interfaceMotion(const Part& p, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// C_0, the S-frame speeds uS_ and the kinematics of every part at y.
   void kinematicsAll(const double* y);
   /// s = dQ w, block by block.
@@ -205,8 +209,13 @@ private:
   void hingeBlock(Part& p) const;
   /// Sets up the Woodbury form (M_c, E, H, C) at the rest state; false if M(0) is singular.
   bool setUpLowRank();
-  /// dQ(theta) and the factor of the capacitance I + dQ C (unless frozen).
+  /// dQ(theta) (unless frozen), and the factor of the capacitance I + dQ C when it has none or
+  /// the factor has gone stale.
   EvaluationStatus prepareLowRank(const double* y, bool allowFrozen);
+  /// LU of I + dQ C at the current dQ; SingularMass if a pivot vanishes.
+  EvaluationStatus factorCapacitance();
+  /// x = (I + dQ C)^-1 s by the factor and iterative refinement (no heap allocation).
+  EvaluationStatus solveCapacitance(const Eigen::VectorXd& s, Eigen::VectorXd& x);
   /// C_0, S-frame speeds, kinematics of every part and (unless frozen) M and its factor.
   EvaluationStatus prepare(const double* y, bool allowFrozen);
   /// M_ = M(q) at the kinematics of kinematicsAll (station-axes speeds).
@@ -237,13 +246,13 @@ private:
   Eigen::MatrixXd Mfixed_, M_, F_;
   std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>> llt_; // factors F_ in place
   // Woodbury form: M(theta) = Mc + E^T dQ E (see the top of this file).
-  bool lowRank_ = false, capFactored_ = false;
+  bool lowRank_ = false, capFactored_ = false, capStale_ = false;
   Eigen::Index nw_ = 0;
   Eigen::MatrixXd McFull_, Efull_;    // M(0) and E as they are (momenta)
   Eigen::MatrixXd McInv_, E_, H_, C_; // locked rigid speeds: rows/columns of Mc identity, of E 0
   Eigen::MatrixXd dQ_, Cap_;          // nw x nw
   std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> capLu_; // factors Cap_
-  Eigen::VectorXd wv_, sv_;
+  Eigen::VectorXd wv_, sv_, capT_, capR_;
   Eigen::VectorXd uS_, p_, rhs_, udS_, tmpS_;
   Eigen::MatrixXd rows3_; // 3 x nu (massMatrix's axis change)
   Eigen::Matrix3d C0_;

@@ -28,7 +28,7 @@ NewmarkIntegrator::NewmarkIntegrator(CoupledSystem& system, double rtol, double 
   const Eigen::Index n = system.stateSize();
   y_ = yd_ = yNew_ = ydNew_ = Eigen::VectorXd::Zero(n);
   u_ = g_ = du_ = Eigen::VectorXd::Zero(nu_);
-  M_ = P_ = Eigen::MatrixXd::Zero(nu_, nu_);
+  M_ = P_ = SK_ = Eigen::MatrixXd::Zero(nu_, nu_);
   S_ = Eigen::MatrixXd::Identity(nu_, nu_);
   llt_.emplace(S_);
 }
@@ -78,6 +78,8 @@ bool NewmarkIntegrator::updateMatrix(double h) {
   if (llt_->info() != Eigen::Success) return false;
   P_ = M_;
   llt_->solveInPlace(P_);
+  SK_ = k_.asDiagonal();
+  llt_->solveInPlace(SK_);
   hMatrix_ = h;
   matrixValid_ = true;
   return true;
@@ -106,10 +108,9 @@ StepStatus NewmarkIntegrator::step(double h) {
   }
   // Predictor: the step of the linearised equations (exact for the modal oscillators, however
   // large h omega), G(u_n + du) ~ M^-1 (S du - h M a_n + h^2/2 K u_n) = 0.
-  g_ = (0.5 * h * h) * (k_.array() * un.array()).matrix();
-  llt_->solveInPlace(g_);
+  g_.noalias() = SK_ * un;
   du_.noalias() = P_ * an;
-  u_ = un + h * du_ - g_;
+  u_ = un + h * du_ - (0.5 * h * h) * g_;
   double previous = 0;
   for (int it = 0; it < maxIterations; ++it) {
     yNew_.tail(nu_) = u_;
@@ -122,7 +123,13 @@ StepStatus NewmarkIntegrator::step(double h) {
     du_.noalias() = -P_ * g_;
     const double norm = weightedNorm(du_);
     if (!std::isfinite(norm)) return StepStatus::NonFinite;
-    if (norm <= newtonTolerance) { // accept the evaluated iterate with its own a
+    if (norm <= newtonTolerance) {
+      // Accept u + du with the a just evaluated: the trapezoidal relation is then left with
+      // (I - P) g = S^-1 (h/2 D + h^2/4 K) g, zero on the rigid and hinge speeds and
+      // (h omega)^2 / 4 of g on a resolved mode, so Newton errors do not build up over the run.
+      u_ += du_;
+      yNew_.tail(nu_) = u_;
+      positions(h);
       y_.swap(yNew_);
       yd_.swap(ydNew_);
       t_ += h;

@@ -49,7 +49,7 @@ public:
 private:
   /// q_n+1 from q_n and the mean speed (y_ holds step n, yNew_ receives q and u).
   void positions(double h);
-  /// P = S^-1 M at yNew_; false if S is not positive definite.
+  /// P = S^-1 M and S^-1 K at yNew_; false if S is not positive definite.
   bool updateMatrix(double h);
   double weightedNorm(const Eigen::VectorXd& du) const;
 
@@ -62,7 +62,7 @@ private:
   Eigen::VectorXd k_, d_;                 // per speed
   Eigen::VectorXd y_, yd_, yNew_, ydNew_; // state and its derivative, step n and iterate
   Eigen::VectorXd u_, g_, du_;
-  Eigen::MatrixXd M_, S_, P_;
+  Eigen::MatrixXd M_, S_, P_, SK_;                             // SK = S^-1 K (the predictor)
   std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>> llt_; // factors S_ in place
   NewmarkStatistics stats_;
 };

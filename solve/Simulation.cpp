@@ -250,6 +250,9 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
   if (o.duration - times.back() > 1e-9 * o.duration) times.push_back(o.duration);
 
   SimulationResult res;
+  res.time.reserve(times.size());
+  res.states.reserve(times.size());
+  res.snapshots.reserve(times.size());
   Recorder out{system, res};
   const auto start = std::chrono::steady_clock::now();
   const EvaluationStatus s0 = out.record(0.0, y0);
