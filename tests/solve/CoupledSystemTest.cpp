@@ -249,6 +249,36 @@ TEST(CoupledSystem, EvaluationDoesNotAllocate) {
   }
 }
 
+TEST(CoupledSystem, RefinedCapacitanceEqualsAFreshFactorAlongAPath) {
+  // The capacitance is solved with the LU of an earlier configuration and refined (or renewed):
+  // along a path of hinge angles with tiny, medium and large changes the accelerations must be
+  // those of a system that factorises at that very state (a fresh CoupledSystem).
+  const ThreeD m;
+  std::vector<AppendageInput> in;
+  for (const auto& a : m.apps()) in.push_back({a, {}, std::nullopt, {}});
+  in[0].hingeAxes = {{1, 0, 0}, {0, 0, 1}};
+  in[1].hingeAxes = {{0, 1, 0}};
+  CoupledSystem sys(m.st(), in, {}, {});
+  Eigen::VectorXd y = sys.restState();
+  for (Eigen::Index i = 7; i < y.size(); ++i) y[i] = 0.02 * std::sin(3.0 * static_cast<double>(i));
+  const Eigen::Index h0 = sys.hingeOffset(0) + 1, h1 = sys.hingeOffset(1) + 1;
+  Eigen::VectorXd yd(y.size()), ref(y.size());
+  double worst = 0;
+  int k = 0;
+  for (double step : {1e-7, 1e-5, 1e-3, 0.05, 1.3, -2.0, 1e-6, 0.3}) {
+    for (int rep = 0; rep < 3; ++rep, ++k) {
+      y[h0] += step;
+      y[h0 + 1] -= 0.5 * step;
+      y[h1] += 0.7 * step;
+      ASSERT_EQ(sys.derivatives(0.0, y.data(), yd.data()), solve::EvaluationStatus::Ok);
+      CoupledSystem fresh(m.st(), in, {}, {});
+      ASSERT_EQ(fresh.derivatives(0.0, y.data(), ref.data()), solve::EvaluationStatus::Ok);
+      worst = std::max(worst, (yd - ref).norm() / ref.norm());
+    }
+  }
+  EXPECT_LT(worst, 1e-12) << "after " << k << " evaluations";
+}
+
 TEST(CoupledSystem, BadInputIsRejected) {
   const ThreeD m;
   std::vector<AppendageInput> in{{m.apps()[0], {{0, 0, 0}}, std::nullopt, {}}};

@@ -1,6 +1,7 @@
 // flexdyn simulate end to end on the shipped Table 3 scenario (CSV export checked against the
 // report's time-zero values and the eq. 37 identity), the summary listing, and the error
 // contract: one-line file:line:column message naming the key, non-zero exit, nothing written.
+#include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
 #include <cstdlib>
@@ -108,6 +109,39 @@ TEST_F(SimulateCommand, Table3ResultsListingAndCsv) {
   EXPECT_NE(listing.find("TIME = 1.0000 s"), std::string::npos);
   EXPECT_NE(listing.find("INTERACTION FORCES/TORQUES"), std::string::npos);
   EXPECT_NE(listing.find("MODAL RESPONSE"), std::string::npos);
+}
+
+TEST_F(SimulateCommand, NewmarkRunFollowsTheAdamsRun) {
+  // integrator = "newmark" end to end: the same scenario by CVODE Adams (rtol 1e-10) and by
+  // the fixed-step trapezoidal rule. The undamped beam rings in all five modes (to 170 Hz) for
+  // the 2 s; the rule's phase error t omega^3 h^2 / 12 is small, and second order, only for
+  // h << 1e-4 s (at 0.5 ms the 170 Hz mode is out of phase by the end: 12 % of the peak).
+  Result r = runFlexdyn("simulate t3.toml --out t3_adams.h5 -q", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const flexdyn::solve::ResultsReader adams(dir_ / "t3_adams.h5");
+  const std::string path = "/loads/beam/modal_displacement/force";
+  const std::vector<double> ref = flexdyn::test::column(adams, path, 1);
+  double peak = 0;
+  for (double v : ref) peak = std::max(peak, std::abs(v));
+  std::vector<double> err;
+  for (const char* h : {"0.0001", "0.00005"}) {
+    const std::string name = std::string("t3_newmark_") + h;
+    variant(name + ".toml", "integrator = \"adams\"",
+            std::string("integrator = \"newmark\"\nstep = ") + h);
+    r = runFlexdyn("simulate " + name + ".toml --out " + name + ".h5", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("(newmark)"), std::string::npos) << r.err;
+    const std::vector<double> v =
+        flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / (name + ".h5")), path, 1);
+    ASSERT_EQ(v.size(), ref.size());
+    double e = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) e = std::max(e, std::abs(v[k] - ref[k]));
+    err.push_back(e / peak);
+  }
+  std::printf("Newmark against Adams, max |dF| / peak: %.2e (h = 0.1 ms), %.2e (h = 0.05 ms)\n",
+              err[0], err[1]);
+  EXPECT_LT(err[1], 0.01);
+  EXPECT_NEAR(err[0] / err[1], 4.0, 0.6);
 }
 
 TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
