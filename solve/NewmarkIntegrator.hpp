@@ -1,10 +1,9 @@
 #pragma once
 // Fixed-step Newmark (beta = 1/4, gamma = 1/2, average acceleration) for the coupled system: the
-// trapezoidal rule on its first-order form,
-//   u_n+1 = u_n + h/2 (a_n + a_n+1),   a = M(q)^-1 r(t, q, u)   (CoupledSystem::derivatives),
-//   q_n+1 = q_n + h/2 (u_n + u_n+1),   attitude: q_n+1 = q_n (x) exp(h/2 (omega_n + omega_n+1) /
-//   2),
-// which is the report's "specified integration time interval" and the direct transient's scheme
+// trapezoidal rule on its first-order form (docs/theory.md, "Fixed-step Newmark"),
+//   u_n+1 = u_n + h/2 (a_n + a_n+1),  a = M(q)^-1 r(t, q, u)  (CoupledSystem::derivatives),
+//   q_n+1 = q_n + h/2 (u_n + u_n+1),  attitude q_n+1 = q_n (x) exp(h w / 2), w the mean body rate,
+// the report's "specified integration time interval" and the direct transient's scheme
 // (solve/DirectTransient.hpp) on the same equations: second order, unconditionally stable, no
 // numerical damping (a linear undamped system keeps its energy exactly). A mode the step does not
 // resolve (h omega > 1) stays bounded with its period lengthened, its quasi-static response right.
@@ -12,9 +11,10 @@
 // Each step solves G(u) = u - u_n - h/2 (a_n + a(q(u), u)) = 0 by modified Newton with
 //   dG/du ~ M^-1 S,  S = M + h/2 D + h^2/4 K   (K, D: the modal stiffness and damping),
 // i.e. du = -P G with P = S^-1 M, formed at one configuration and kept while the iteration
-// converges fast (refreshed when it does not, or when h changes). The iteration stops when the
-// weighted RMS of du (weights 1 / (rtol |u| + atol)) is below 0.1; the evaluated iterate is
-// accepted with its own a, so a_n+1 = F(y_n+1) exactly. No heap allocation per step.
+// converges fast (renewed when it slows, or when h changes), from the step of the linearised
+// equations as predictor. The iteration stops when the weighted RMS of du (weights
+// 1 / (rtol |u| + atol)) is at most 1; u + du is accepted with the a just evaluated. No heap
+// allocation per step.
 
 #include "solve/CoupledSystem.hpp"
 
