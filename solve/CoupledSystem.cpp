@@ -686,10 +686,14 @@ Eigen::MatrixXd CoupledSystem::massMatrix(const Eigen::VectorXd& y) {
   return out;
 }
 
-void CoupledSystem::massMatrix(const double* y, Eigen::MatrixXd& out) {
+void CoupledSystem::massAt(const double* y) {
   kinematicsAll(y);
   buildMass();
   factored_ = false; // the direct path's factor no longer belongs to M_
+}
+
+void CoupledSystem::massMatrix(const double* y, Eigen::MatrixXd& out) {
+  massAt(y);
   // u_S = T u with T = diag(C_0^T, I): T^T M T changes the v rows and columns only.
   out = M_;
   rows3_.noalias() = C0_ * M_.topRows<3>();
@@ -713,7 +717,7 @@ Eigen::VectorXd CoupledSystem::speedDamping() const {
 }
 
 double CoupledSystem::energy(const Eigen::VectorXd& y) {
-  prepare(y.data(), false);
+  massAt(y.data());
   double e = 0.5 * uS_.dot(M_ * uS_);
   if (ns_ > 0) e += 0.5 * (Ks_.array() * y.segment(7, ns_).array().square()).sum();
   for (const Part& p : parts_)
@@ -722,12 +726,12 @@ double CoupledSystem::energy(const Eigen::VectorXd& y) {
 }
 
 Eigen::Vector3d CoupledSystem::linearMomentum(const Eigen::VectorXd& y) {
-  prepare(y.data(), false);
+  massAt(y.data());
   return C0_ * (M_ * uS_).head<3>();
 }
 
 Eigen::Vector3d CoupledSystem::angularMomentum(const Eigen::VectorXd& y, const Eigen::Vector3d& c) {
-  prepare(y.data(), false);
+  massAt(y.data());
   const Eigen::VectorXd p = M_ * uS_;
   const Eigen::Vector3d P = C0_ * p.head<3>();
   // Noether: about N's origin R_o x P + C_0 p_w; about c subtract c x P.
@@ -735,7 +739,7 @@ Eigen::Vector3d CoupledSystem::angularMomentum(const Eigen::VectorXd& y, const E
 }
 
 Eigen::Vector3d CoupledSystem::centreOfMass(const Eigen::VectorXd& y) {
-  prepare(y.data(), false);
+  kinematicsAll(y.data());
   Eigen::Vector3d s = firstMoment(Mst_.topLeftCorner<6, 6>());
   for (const Part& p : parts_) s += p.Mrr(0, 0) * p.h + p.A * firstMoment(p.Mrr);
   return y.head<3>() + C0_ * s / totalMass_;

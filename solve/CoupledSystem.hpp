@@ -220,6 +220,8 @@ private:
   EvaluationStatus prepare(const double* y, bool allowFrozen);
   /// M_ = M(q) at the kinematics of kinematicsAll (station-axes speeds).
   void buildMass();
+  /// Kinematics and M_ at y, without a factorisation (the invariants and massMatrix).
+  void massAt(const double* y);
   /// u_S' for (t, y) into udS_.
   EvaluationStatus evaluate(double t, const double* y);
   /// Inertial wrench -[F; T] (appendage axes, about the interface) of the points in `inv`.
