@@ -350,6 +350,15 @@ EvaluationStatus CoupledSystem::solveCapacitance(const Eigen::VectorXd& s, Eigen
   }
 }
 
+void CoupledSystem::applyE(const Eigen::VectorXd& x, Eigen::VectorXd& w) const {
+  for (const Part& p : parts_) // w_J = [B_J x_S; x_theta; x_xi]
+    if (p.nh > 0) {
+      w.segment<6>(p.wRow).noalias() = p.B.lazyProduct(x.head(S_));
+      w.segment(p.wRow + 6, p.nh) = x.segment(p.hU, p.nh);
+      w.segment(p.wRow + 6 + p.nh, p.n) = x.segment(p.mU, p.n);
+    }
+}
+
 void CoupledSystem::applyBlocks(const Eigen::VectorXd& w, Eigen::VectorXd& s) const {
   for (const Part& p : parts_)
     if (p.nh > 0)
@@ -478,7 +487,7 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
   if (lowRank_) {
     pr.noalias() = McFull_.topRows<6>() * uS_;
     if (nw_ > 0) {
-      wv_.noalias() = Efull_ * uS_;
+      applyE(uS_, wv_);
       applyBlocks(wv_, sv_);
       pr.noalias() += Efull_.leftCols<6>().transpose() * sv_;
     }
@@ -555,7 +564,7 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
   if (lowRank_) { // Woodbury: M^-1 r = z - H (I + dQ C)^-1 dQ E z, z = M_c^-1 r
     udS_.noalias() = McInv_ * rhs_;
     if (nw_ > 0) {
-      wv_.noalias() = E_ * udS_;
+      applyE(udS_, wv_); // = E udS: its locked speeds are zero
       applyBlocks(wv_, sv_);
       const EvaluationStatus cs = solveCapacitance(sv_, wv_);
       if (cs != EvaluationStatus::Ok) return cs;

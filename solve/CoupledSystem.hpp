@@ -202,6 +202,8 @@ private:
   Vector6d interfaceMotion(const Part& p, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// C_0, the S-frame speeds uS_ and the kinematics of every part at y.
   void kinematicsAll(const double* y);
+  /// w = E x, part by part (B_J and selections; E is mostly zeros and ones).
+  void applyE(const Eigen::VectorXd& x, Eigen::VectorXd& w) const;
   /// s = dQ w, block by block.
   void applyBlocks(const Eigen::VectorXd& w, Eigen::VectorXd& s) const;
   void addAppendageMass(const Part& p, Eigen::MatrixXd& M) const;

@@ -15,7 +15,9 @@ std::vector<std::string> numbered(const std::string& stem, Eigen::Index n) {
   return c;
 }
 
-std::string per(const std::string& a, const std::string& b) { return a + "/" + b; }
+std::string per(const std::string& a, const std::string& b) {
+  return a + "/" + b;
+}
 
 std::string joined(const std::vector<std::string>& v, const char* sep) {
   std::string s;
@@ -40,14 +42,19 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
       for (Eigen::Index c = 0; c < s.values.cols(); ++c) s.values(k, c) = value(k, c);
     out.push_back(std::move(s));
   };
-  auto y = [&](Eigen::Index k) -> const Eigen::VectorXd& { return r.states[static_cast<std::size_t>(k)]; };
-  auto snap = [&](Eigen::Index k) -> const Snapshot& { return r.snapshots[static_cast<std::size_t>(k)]; };
+  auto y = [&](Eigen::Index k) -> const Eigen::VectorXd& {
+    return r.states[static_cast<std::size_t>(k)];
+  };
+  auto snap = [&](Eigen::Index k) -> const Snapshot& {
+    return r.snapshots[static_cast<std::size_t>(k)];
+  };
   const std::vector<std::string> xyz{"x", "y", "z"};
 
   add("/states/position", xyz, L, [&](auto k, auto c) { return y(k)[c]; });
   add("/states/attitude", {"w", "x", "y", "z"}, "", [&](auto k, auto c) { return y(k)[3 + c]; });
   add("/states/attitude_euler_321_deg", {"roll", "pitch", "yaw"}, "deg", [&](auto k, auto c) {
-    const Eigen::Matrix3d C = CoupledSystem::attitude(y(k).data()); // C = Rz(yaw) Ry(pitch) Rx(roll)
+    const Eigen::Matrix3d C =
+        CoupledSystem::attitude(y(k).data()); // C = Rz(yaw) Ry(pitch) Rx(roll)
     const double e[3] = {std::atan2(C(2, 1), C(2, 2)), std::asin(std::clamp(-C(2, 0), -1.0, 1.0)),
                          std::atan2(C(1, 0), C(0, 0))};
     return e[c] * 180.0 / M_PI;
@@ -60,7 +67,8 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
       [&](auto k, auto c) { return snap(k).acceleration[3 + c]; });
   auto modal = [&](const std::string& body, Eigen::Index off, Eigen::Index n) {
     if (n == 0) return;
-    add(per("/states/" + body, "modes"), numbered("mode", n), L, [&, off](auto k, auto c) { return y(k)[off + 1 + c]; });
+    add(per("/states/" + body, "modes"), numbered("mode", n), L,
+        [&, off](auto k, auto c) { return y(k)[off + 1 + c]; });
     add(per("/states/" + body, "mode_rates"), numbered("mode", n), L + "/" + T,
         [&, off](auto k, auto c) { return y(k)[nq + off + c]; });
     add(per("/accelerations/" + body, "modes"), numbered("mode", n), L + "/" + T + "^2",
@@ -82,16 +90,24 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
     }
     modal(name, sys.modeOffset(j), sys.modeCount(j));
     const std::string base = "/loads/" + name;
-    add(base + "/modal_acceleration/force", xyz, F, [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].force[c]; });
-    add(base + "/modal_acceleration/moment", xyz, Mo, [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].moment[c]; });
-    add(base + "/modal_displacement/force", xyz, F, [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].force[c]; });
-    add(base + "/modal_displacement/moment", xyz, Mo, [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].moment[c]; });
+    add(base + "/modal_acceleration/force", xyz, F,
+        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].force[c]; });
+    add(base + "/modal_acceleration/moment", xyz, Mo,
+        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].moment[c]; });
+    add(base + "/modal_displacement/force", xyz, F,
+        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].force[c]; });
+    add(base + "/modal_displacement/moment", xyz, Mo,
+        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].moment[c]; });
     for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {
       const std::string cb = base + "/sections/" + sys.cuts(j)[c].name;
-      add(cb + "/force", xyz, F, [&, j, c](auto k, auto i) { return snap(k).sections[j][c].force[i]; });
-      add(cb + "/moment", xyz, Mo, [&, j, c](auto k, auto i) { return snap(k).sections[j][c].moment[i]; });
-      add(cb + "/modal_displacement/force", xyz, F, [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].force[i]; });
-      add(cb + "/modal_displacement/moment", xyz, Mo, [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
+      add(cb + "/force", xyz, F,
+          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].force[i]; });
+      add(cb + "/moment", xyz, Mo,
+          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].moment[i]; });
+      add(cb + "/modal_displacement/force", xyz, F,
+          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].force[i]; });
+      add(cb + "/modal_displacement/moment", xyz, Mo,
+          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
     }
   }
   for (std::size_t f = 0; f < sys.forceCount(); ++f) {
@@ -103,20 +119,23 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
     Eigen::MatrixXd v(nt, m.rows());
     for (Eigen::Index k = 0; k < nt; ++k) {
       const Eigen::VectorXd X = generalizedCoordinates(sys, y(k));
-      v.row(k) = internalLoads(m, X, y(k).tail(sys.nu()), snap(k).acceleration,
-                               appliedForces(snap(k)))
-                     .transpose();
+      v.row(k) =
+          internalLoads(m, X, y(k).tail(sys.nu()), snap(k).acceleration, appliedForces(snap(k)))
+              .transpose();
     }
-    add("/internal_loads/" + m.name, numbered("load", m.rows()), "", [&](auto k, auto c) { return v(k, c); });
+    add("/internal_loads/" + m.name, numbered("load", m.rows()), "",
+        [&](auto k, auto c) { return v(k, c); });
   }
   CoupledSystem& mut = const_cast<CoupledSystem&>(sys); // the invariants re-evaluate M
   Eigen::MatrixXd inv(nt, 7);
   for (Eigen::Index k = 0; k < nt; ++k) {
-    const Eigen::Vector3d P = mut.linearMomentum(y(k)), H = mut.angularMomentum(y(k), mut.centreOfMass(y(k)));
+    const Eigen::Vector3d P = mut.linearMomentum(y(k)),
+                          H = mut.angularMomentum(y(k), mut.centreOfMass(y(k)));
     inv.row(k) << mut.energy(y(k)), P.transpose(), H.transpose();
   }
   add("/invariants/energy", {"energy"}, F + "*" + L, [&](auto k, auto) { return inv(k, 0); });
-  add("/invariants/linear_momentum", xyz, u.mass + "*" + L + "/" + T, [&](auto k, auto c) { return inv(k, 1 + c); });
+  add("/invariants/linear_momentum", xyz, u.mass + "*" + L + "/" + T,
+      [&](auto k, auto c) { return inv(k, 1 + c); });
   add("/invariants/angular_momentum_cm", xyz, u.mass + "*" + L + "^2/" + T,
       [&](auto k, auto c) { return inv(k, 4 + c); });
   for (const SeriesTable& s : out)
@@ -138,9 +157,10 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
     for (Eigen::Index k = 0; k < s.values.rows(); ++k)
       for (Eigen::Index c = 0; c < s.values.cols(); ++c)
         v[static_cast<std::size_t>(k * s.values.cols() + c)] = s.values(k, c);
-    w.dataset(s.path, v,
-              {static_cast<std::uint64_t>(s.values.rows()), static_cast<std::uint64_t>(s.values.cols())},
-              s.units);
+    w.dataset(
+        s.path, v,
+        {static_cast<std::uint64_t>(s.values.rows()), static_cast<std::uint64_t>(s.values.cols())},
+        s.units);
     w.attribute(s.path, "columns", joined(s.columns, " "));
   }
   w.attribute("/", "format", std::string("flexdyn-results"));
@@ -158,12 +178,15 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
   w.attribute("/", "integrator", std::string(toString(setup.options.integrator)));
   w.attribute("/", "rtol", setup.options.rtol);
   w.attribute("/", "atol", setup.options.atol);
+  if (setup.options.integrator == IntegratorKind::Newmark)
+    w.attribute("/", "step", setup.options.step); // as given: shortened to fill print intervals
   w.attribute("/", "steps", static_cast<std::int64_t>(r.steps));
   w.attribute("/", "rhs_evaluations", static_cast<std::int64_t>(r.rhsEvaluations));
   w.attribute("/", "forces", joined(setup.forceLabels, "; "));
-  w.attribute("/", "load_axes", std::string("interface loads: station axes, moment about the "
-                                            "interface point, load of the appendage on the "
-                                            "station; sections: appendage axes, about the cut"));
+  w.attribute("/", "load_axes",
+              std::string("interface loads: station axes, moment about the "
+                          "interface point, load of the appendage on the "
+                          "station; sections: appendage axes, about the cut"));
   w.save(file);
 }
 
