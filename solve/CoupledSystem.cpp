@@ -3,6 +3,7 @@
 #include "synth/ModalInvariants.hpp"
 #include "synth/StationBoundary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -709,6 +710,20 @@ void CoupledSystem::massMatrix(const double* y, Eigen::MatrixXd& out) {
   out.topRows<3>() = rows3_;
   rows3_.noalias() = C0_ * out.leftCols<3>().transpose();
   out.leftCols<3>() = rows3_.transpose();
+}
+
+std::vector<double> CoupledSystem::forceJumps() const {
+  std::vector<double> t;
+  auto add = [&t](const ForceHistory& h) {
+    const std::vector<double> j = h.jumps();
+    t.insert(t.end(), j.begin(), j.end());
+  };
+  for (const Force& F : forces_) add(F.spec.history);
+  for (const Part& p : parts_)
+    for (const ForceHistory& h : p.torque) add(h);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
 }
 
 Eigen::VectorXd CoupledSystem::speedStiffness() const {

@@ -132,6 +132,8 @@ public:
     return parts_.at(j).modes;
   }
   std::size_t forceCount() const { return forces_.size(); }
+  /// Times at which an applied force or a hinge torque jumps (steps), sorted, without repeats.
+  std::vector<double> forceJumps() const;
   /// Rigid speeds held at zero (the station's rigid_dofs / planar mask), 0..5.
   bool rigidLocked(int axis) const { return locked_[static_cast<std::size_t>(axis)]; }
 

@@ -207,8 +207,7 @@ ForceHistory::ForceHistory(ForceTerm term) {
 ForceHistory ForceHistory::parse(std::string_view spec, const std::filesystem::path& baseDir) {
   if (trim(spec).empty()) throw ForceHistoryError("force history: empty spec");
   ForceHistory h;
-  for (std::string_view term : splitTerms(spec))
-    h += ForceHistory(parseTerm(term, baseDir));
+  for (std::string_view term : splitTerms(spec)) h += ForceHistory(parseTerm(term, baseDir));
   return h;
 }
 
@@ -256,9 +255,18 @@ ForceHistory& ForceHistory::operator+=(const ForceHistory& other) {
 
 double ForceHistory::operator()(double t) const {
   double f = 0.0;
-  for (const ForceTerm& term : terms_)
-    f += evaluate(term, t);
+  for (const ForceTerm& term : terms_) f += evaluate(term, t);
   return f;
+}
+
+std::vector<double> ForceHistory::jumps() const {
+  std::vector<double> t;
+  for (const ForceTerm& term : terms_)
+    if (const auto* s = std::get_if<StepForce>(&term); s && s->magnitude != 0.0)
+      t.push_back(s->start);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
 }
 
 std::string ForceHistory::describe() const {

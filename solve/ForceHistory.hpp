@@ -86,6 +86,9 @@ public:
 
   /// Sum of the terms at t; no allocation.
   double operator()(double t) const;
+  /// Times at which the value jumps (the steps' start times), sorted, without repeats. Every
+  /// other term is continuous.
+  std::vector<double> jumps() const;
 
   const std::vector<ForceTerm>& terms() const { return terms_; }
   /// The history written back in the spec grammar (CSV tables by path).

@@ -1,6 +1,7 @@
 #include "solve/NewmarkIntegrator.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -94,8 +95,11 @@ double NewmarkIntegrator::weightedNorm(const Eigen::VectorXd& du) const {
   return std::sqrt(s / static_cast<double>(std::max<Eigen::Index>(nu_, 1)));
 }
 
-StepStatus NewmarkIntegrator::step(double h) {
+StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
+  const double h = tEnd - t_;
   if (!(h > 0)) throw std::invalid_argument("Newmark: step must be > 0");
+  // The left limit at a jump: the steps are f = F for t >= T0, so the previous double sees f(T0-).
+  const double tEval = jump ? std::nextafter(std::min(*jump, tEnd), -HUGE_VAL) : tEnd;
   if (massUpdateSteps_ > 0) sys_.freezeMass(stats_.steps % massUpdateSteps_ != 0);
   const auto un = y_.tail(nu_);
   const auto an = yd_.tail(nu_);
@@ -117,7 +121,7 @@ StepStatus NewmarkIntegrator::step(double h) {
     positions(h);
     ++stats_.evaluations;
     ++stats_.iterations;
-    const EvaluationStatus st = sys_.derivatives(t_ + h, yNew_.data(), ydNew_.data());
+    const EvaluationStatus st = sys_.derivatives(tEval, yNew_.data(), ydNew_.data());
     if (st != EvaluationStatus::Ok) return statusOf(st);
     g_ = u_ - un - (0.5 * h) * (an + ydNew_.tail(nu_));
     du_.noalias() = -P_ * g_;
@@ -132,8 +136,13 @@ StepStatus NewmarkIntegrator::step(double h) {
       positions(h);
       y_.swap(yNew_);
       yd_.swap(ydNew_);
-      t_ += h;
+      t_ = tEnd;
       ++stats_.steps;
+      if (jump) { // the next step starts from the forces after the jump
+        ++stats_.evaluations;
+        const EvaluationStatus sj = sys_.derivatives(std::max(*jump, tEnd), y_.data(), yd_.data());
+        if (sj != EvaluationStatus::Ok) return statusOf(sj);
+      }
       // A matrix gone stale (the configuration has moved on) shows as slower contraction.
       if (it >= 2 || (it == 1 && norm > 0.02 * previous)) matrixValid_ = false;
       return StepStatus::Ok;

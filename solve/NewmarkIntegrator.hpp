@@ -13,7 +13,8 @@
 // i.e. du = -P G with P = S^-1 M, formed at one configuration and kept while the iteration
 // converges fast (renewed when it slows, or when h changes), from the step of the linearised
 // equations as predictor. The iteration stops when the weighted RMS of du (weights
-// 1 / (rtol |u| + atol)) is at most 1; u + du is accepted with the a just evaluated. No heap
+// 1 / (rtol |u| + atol)) is at most 1; u + du is accepted with the a just evaluated. Steps of the
+// applied forces (ForceHistory::jumps) should fall on step ends (stepTo's jump). No heap
 // allocation per step.
 
 #include "solve/CoupledSystem.hpp"
@@ -39,8 +40,13 @@ public:
 
   /// Sets the state (t, y) and evaluates a there.
   EvaluationStatus start(double t, const Eigen::VectorXd& y);
-  /// Advances one step of size h > 0. On failure the state is left at the last step.
-  StepStatus step(double h);
+  /// Advances one step to tEnd > time(). With a jump (the time, at or within round-off of tEnd, at
+  /// which a force steps) the step uses the forces' values just before it and the next step
+  /// starts from those just after: a step load on a step boundary is then integrated exactly
+  /// instead of being averaged over the step. On failure the state is left at the last step.
+  StepStatus stepTo(double tEnd, std::optional<double> jump = std::nullopt);
+  /// stepTo(time() + h).
+  StepStatus step(double h) { return stepTo(t_ + h); }
 
   double time() const { return t_; }
   const Eigen::VectorXd& state() const { return y_; }

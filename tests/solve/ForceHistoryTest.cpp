@@ -143,3 +143,12 @@ TEST(ForceHistory, EvaluationDoesNotAllocate) {
   EXPECT_TRUE(std::isfinite(sum));
   fs::remove(p);
 }
+
+TEST(ForceHistory, JumpsAreTheStartsOfTheSteps) {
+  // The times an integrator must take as step ends (solve/NewmarkIntegrator.hpp): every step's
+  // start, once, sorted; pulses, tables and zero steps are continuous.
+  const auto h = flexdyn::solve::ForceHistory::parse(
+      "step:1@2 + triangle:3:1 + step:0@5 + half-sine:1:1@4 + step:-2@0.5 + step:4@2");
+  EXPECT_EQ(h.jumps(), (std::vector<double>{0.5, 2.0}));
+  EXPECT_TRUE(flexdyn::solve::ForceHistory().jumps().empty());
+}

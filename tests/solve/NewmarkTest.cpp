@@ -164,3 +164,38 @@ TEST(Newmark, RejectsABadStep) {
   EXPECT_THROW(nm.step(0.0), std::invalid_argument);
   EXPECT_THROW(solve::NewmarkIntegrator(*fs.system, 0.0, 1e-10), std::invalid_argument);
 }
+
+TEST(Newmark, StepLoadsAreIntegratedExactly) {
+  // A rigid body pushed by a force switched on and off: between steps of 0.05 s (0.3337, 0.71 s:
+  // the print intervals are cut at the jumps), and at print times that 0.1 k misses by round-off
+  // (0.3, 0.7). Each jump is taken on a step end with the force's left and right values, so the
+  // trapezoidal rule integrates the piecewise-constant acceleration exactly. Reference: closed
+  // form, x = a/2 (t - t_on)^2 - a/2 (t - t_off)^2 (for t past each).
+  synth::StationModel st;
+  st.rigid.mass = 2.0;
+  st.rigid.inertia = Eigen::Vector3d(1.0, 2.0, 3.0).asDiagonal();
+  struct Case {
+    double on, off;
+    long steps; // 20 steps of 0.05, and one more in each interval cut by a jump
+  };
+  for (const Case c : {Case{0.3337, 0.71, 22}, Case{0.3, 0.7, 20}}) {
+    solve::StationForce f;
+    f.force = Eigen::Vector3d(3.0, 0.0, 0.0);
+    f.history = solve::ForceHistory::parse("step:1@" + std::to_string(c.on) + " + step:-1@" +
+                                           std::to_string(c.off));
+    solve::CoupledSystem sys(st, {}, {f}, {});
+    EXPECT_EQ(sys.forceJumps(), (std::vector<double>{c.on, c.off}));
+    const solve::SimulationResult r =
+        solve::simulate(sys, sys.restState(), newmark(1.0, 0.05, 0.1));
+    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+    const double a = 1.5;
+    double worst = 0;
+    for (std::size_t k = 0; k < r.time.size(); ++k) {
+      const double t = r.time[k], ton = std::max(t - c.on, 0.0), toff = std::max(t - c.off, 0.0);
+      const double x = 0.5 * a * (ton * ton - toff * toff), v = a * (ton - toff);
+      worst = std::max({worst, std::abs(r.states[k][0] - x), std::abs(r.states[k][sys.nq()] - v)});
+    }
+    EXPECT_LT(worst, 1e-12) << "on " << c.on;
+    EXPECT_EQ(r.steps, c.steps) << "on " << c.on;
+  }
+}
