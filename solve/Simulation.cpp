@@ -204,48 +204,46 @@ void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulati
     return;
   }
   // Each print interval is cut at the forces' jumps and every piece filled with whole steps of
-  // at most o.step, so that a step load starts on a step boundary.
-  // A jump within round-off of a print time (900 x 0.1 is not 90) is taken at that time.
+  // at most o.step, so that a step load starts on a step boundary. A jump within round-off of a
+  // print time (900 x 0.1 is not 90) is taken at that time.
   const std::vector<double> jumps = system.forceJumps();
-  const auto near = [&](double a, double b) {
+  const auto near = [](double a, double b) {
     return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
   };
-  const double none = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> ends, jumpAt; // piece ends and the jump there (NaN: none)
+  struct Piece {
+    double end;
+    std::optional<double> jump; // a force steps at the end
+  };
+  std::vector<Piece> pieces;
   for (std::size_t k = 1; k < times.size(); ++k) {
-    ends.clear();
-    jumpAt.clear();
-    double last = none;
+    pieces.clear();
+    std::optional<double> atPrint;
     for (double j : jumps) {
       if (near(j, times[k]))
-        last = j;
-      else if (j > times[k - 1] && j < times[k] && !near(j, times[k - 1])) {
-        ends.push_back(j);
-        jumpAt.push_back(j);
-      }
+        atPrint = j;
+      else if (j > times[k - 1] && j < times[k] && !near(j, times[k - 1]))
+        pieces.push_back({j, j});
     }
-    ends.push_back(times[k]);
-    jumpAt.push_back(last);
+    pieces.push_back({times[k], atPrint});
     double from = times[k - 1];
-    for (std::size_t e = 0; e < ends.size(); ++e) {
-      const double to = ends[e];
+    for (const Piece& piece : pieces) {
+      const double to = piece.end;
       const auto steps = static_cast<long>(std::ceil((to - from) / o.step * (1 - 1e-12)));
       const double h = (to - from) / static_cast<double>(std::max(steps, 1L));
-      const std::optional<double> jump =
-          std::isnan(jumpAt[e]) ? std::nullopt : std::optional<double>(jumpAt[e]);
       for (long i = 1; i <= steps; ++i) {
         const double t = nm.time();
         const StepStatus st = nm.stepTo(i == steps ? to : from + static_cast<double>(i) * h,
-                                        i == steps ? jump : std::nullopt);
+                                        i == steps ? piece.jump : std::nullopt);
         if (st == StepStatus::Ok) continue;
         if (st == StepStatus::NotConverged) {
           std::ostringstream m;
           m << "the Newmark iteration did not converge in a step of " << h << " (shorten step)";
           out.fail(SimulationStatus::IntegratorFailure, t, m.str());
         } else {
-          const EvaluationStatus e = st == StepStatus::SingularMass ? EvaluationStatus::SingularMass
-                                                                    : EvaluationStatus::NonFinite;
-          out.fail(Recorder::statusOf(e), t, Recorder::describe(e));
+          const EvaluationStatus why = st == StepStatus::SingularMass
+                                           ? EvaluationStatus::SingularMass
+                                           : EvaluationStatus::NonFinite;
+          out.fail(Recorder::statusOf(why), t, Recorder::describe(why));
         }
         break;
       }
