@@ -51,7 +51,7 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
   const std::vector<std::string> xyz{"x", "y", "z"};
 
   add("/states/position", xyz, L, [&](auto k, auto c) { return y(k)[c]; });
-  add("/states/attitude", {"w", "x", "y", "z"}, "", [&](auto k, auto c) { return y(k)[3 + c]; });
+  add("/states/attitude", {"w", "x", "y", "z"}, "1", [&](auto k, auto c) { return y(k)[3 + c]; });
   add("/states/attitude_euler_321_deg", {"roll", "pitch", "yaw"}, "deg", [&](auto k, auto c) {
     const Eigen::Matrix3d C =
         CoupledSystem::attitude(y(k).data()); // C = Rz(yaw) Ry(pitch) Rx(roll)
