@@ -227,3 +227,36 @@ TEST_F(ReportComparison, Figure18InteractionMomentBothMethodsAgainstDirectTransi
   EXPECT_EQ(dis[0], 0.0);
   EXPECT_NEAR(pa / pd, 1.0, 0.05);
 }
+
+TEST_F(ReportComparison, Figure18ByNewmarkOnThePlanarStationConvergesToAdams) {
+  // integrator = "newmark" on the planar (constrained) station of the "T": the locked rigid
+  // speeds stay zero and the interaction moment converges to the Adams run at second order
+  // (measured 2.6e-3 and 6.4e-4 of the peak at 1 and 0.5 ms).
+  Result r = runFlexdyn("simulate fig18.toml --out fig18_adams.h5 -q", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(dir_ / "fig18.toml");
+  const std::string key = "integrator = \"adams\"";
+  ASSERT_NE(text.find(key), std::string::npos);
+  const std::string path = "/loads/plus_y/modal_acceleration/moment";
+  const std::vector<double> ref = column(ResultsReader(dir_ / "fig18_adams.h5"), path, 2);
+  const double pk = peak(ref, ref.size());
+  std::vector<double> err;
+  for (const std::string h : {"0.001", "0.0005"}) {
+    std::string t = text;
+    t.replace(t.find(key), key.size(), "integrator = \"newmark\"\nstep = " + h);
+    std::ofstream(dir_ / "fig18_newmark.toml") << t;
+    r = runFlexdyn("simulate fig18_newmark.toml --out fig18_newmark.h5 -q", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const ResultsReader nm(dir_ / "fig18_newmark.h5");
+    const std::vector<double> v = column(nm, path, 2);
+    ASSERT_EQ(v.size(), ref.size());
+    double e = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) e = std::max(e, std::abs(v[k] - ref[k]));
+    err.push_back(e / pk);
+    for (double vz : column(nm, "/states/velocity", 2)) ASSERT_EQ(vz, 0.0); // locked (planar xy)
+  }
+  std::printf("Figure 18 by Newmark against Adams: %.2e, %.2e of the peak at 1, 0.5 ms\n", err[0],
+              err[1]);
+  EXPECT_LT(err[1], 1e-3);
+  EXPECT_NEAR(err[0] / err[1], 4.0, 0.6);
+}
