@@ -199,3 +199,25 @@ TEST(Newmark, StepLoadsAreIntegratedExactly) {
     EXPECT_EQ(r.steps, c.steps) << "on " << c.on;
   }
 }
+
+TEST(Newmark, FrozenMassForSomeStepsIsTheReportsApproximation) {
+  // mass_update_steps = k (the report's "updated at multiples of this interval") holds M(theta)
+  // for k steps: on the hinged station (hinge rates 0.1-0.3 rad/s) the result departs from the
+  // every-step update by an amount that grows with k (measured 1.2e-2 and 5.9e-2 at k = 4, 16:
+  // more than the step's own error, 6.3e-3 at h = 0.01) and stays a perturbation.
+  test::FloatingStation fs = test::floatingStation(false);
+  const solve::SimulationResult exact = solve::simulate(*fs.system, fs.y0, newmark(2.0, 0.01, 2.0));
+  ASSERT_EQ(exact.status, solve::SimulationStatus::Success) << exact.message;
+  std::vector<double> dev;
+  for (int k : {4, 16}) {
+    solve::SimulationOptions o = newmark(2.0, 0.01, 2.0);
+    o.massUpdateSteps = k;
+    const solve::SimulationResult r = solve::simulate(*fs.system, fs.y0, o);
+    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+    dev.push_back((r.states.back() - exact.states.back()).cwiseAbs().maxCoeff());
+  }
+  std::printf("frozen M for 4, 16 steps: max |y - y_every_step| = %.2e, %.2e\n", dev[0], dev[1]);
+  EXPECT_GT(dev[0], 1e-9);
+  EXPECT_GT(dev[1], dev[0]);
+  EXPECT_LT(dev[1], 0.1); // of states of order 1 (positions 1-2, angles 0.3-0.6 rad)
+}
