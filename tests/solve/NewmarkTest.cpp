@@ -2,7 +2,8 @@
 // independent references: CVODE Adams at rtol 1e-12 for second-order convergence on the hinged,
 // free-floating station (nonlinear, large hinge angles); the exact energy conservation of the
 // trapezoidal rule on a linear undamped system with modes far above 1 / h (unconditional
-// stability); no heap allocation per step; whole steps per print interval; bad options.
+// stability); step loads against the closed form of a rigid body; the frozen-mass option; no heap
+// allocation per step; whole steps per print interval; bad options.
 #include "AllocationCounter.hpp"
 #include "CoupledModels.hpp"
 
