@@ -9,7 +9,8 @@ namespace flexdyn::solve {
 
 namespace {
 
-constexpr int maxIterations = 10;
+constexpr int maxIterations =
+    25; // modified Newton at large h omega of the nonlinear terms contracts slowly
 constexpr double newtonTolerance = 1.0; // weighted RMS of the last correction
 
 StepStatus statusOf(EvaluationStatus e) {
@@ -125,8 +126,8 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
     if (st != EvaluationStatus::Ok) return statusOf(st);
     g_ = u_ - un - (0.5 * h) * (an + ydNew_.tail(nu_));
     du_.noalias() = -P_ * g_;
-    const double norm = weightedNorm(du_);
-    if (!std::isfinite(norm)) return StepStatus::NonFinite;
+    if (!du_.allFinite()) return StepStatus::NonFinite;
+    const double norm = weightedNorm(du_); // +inf for tolerances below round-off: no convergence
     if (norm <= newtonTolerance) {
       // Accept u + du with the a just evaluated: the trapezoidal relation is then left with
       // (I - P) g = S^-1 (h/2 D + h^2/4 K) g, zero on the rigid and hinge speeds and

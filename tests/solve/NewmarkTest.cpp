@@ -154,6 +154,30 @@ TEST(Newmark, FillsEachPrintIntervalWithWholeSteps) {
   EXPECT_EQ(r.steps, 40); // 4 steps of 0.025 per interval
   ASSERT_EQ(r.time.size(), 11u);
   EXPECT_NEAR(r.time.back(), 1.0, 1e-15);
+  // A last, shorter interval (1.05 s): two steps of 0.025; a step longer than the interval: one.
+  const solve::SimulationResult p = solve::simulate(*fs.system, fs.y0, newmark(1.05, 0.03, 0.1));
+  ASSERT_EQ(p.status, solve::SimulationStatus::Success) << p.message;
+  EXPECT_EQ(p.steps, 42);
+  ASSERT_EQ(p.time.size(), 12u);
+  EXPECT_EQ(p.time.back(), 1.05);
+  const solve::SimulationResult l = solve::simulate(*fs.system, fs.y0, newmark(1.0, 0.5, 0.1));
+  ASSERT_EQ(l.status, solve::SimulationStatus::Success) << l.message;
+  EXPECT_EQ(l.steps, 10);
+}
+
+TEST(Newmark, ReportsAnIterationThatDoesNotConverge) {
+  // A Newton test no iteration can pass (tolerances far below round-off): the run stops at the
+  // first step with IntegratorFailure naming the step, and keeps only what it computed.
+  test::FloatingStation fs = test::floatingStation(false);
+  solve::SimulationOptions o = newmark(1.0, 0.01, 0.1);
+  o.rtol = o.atol = 1e-300;
+  const solve::SimulationResult r = solve::simulate(*fs.system, fs.y0, o);
+  EXPECT_EQ(r.status, solve::SimulationStatus::IntegratorFailure);
+  EXPECT_NE(r.message.find("did not converge in a step of 0.01 (shorten step)"), std::string::npos)
+      << r.message;
+  EXPECT_EQ(r.failureTime, 0.0);
+  ASSERT_EQ(r.states.size(), 1u); // the initial state only
+  EXPECT_TRUE(r.states[0].allFinite());
 }
 
 TEST(Newmark, RejectsABadStep) {
