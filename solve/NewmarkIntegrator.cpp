@@ -9,8 +9,7 @@ namespace flexdyn::solve {
 
 namespace {
 
-constexpr int maxIterations =
-    25; // modified Newton at large h omega of the nonlinear terms contracts slowly
+constexpr int maxIterations = 25;       // modified Newton contracts slowly at large h
 constexpr double newtonTolerance = 1.0; // weighted RMS of the last correction
 
 StepStatus statusOf(EvaluationStatus e) {
