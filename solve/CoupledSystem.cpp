@@ -219,10 +219,8 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   F_ = Eigen::MatrixXd::Identity(nu_, nu_);
   llt_.emplace(F_);
   uS_ = Eigen::VectorXd::Zero(nu_);
-  p_ = Eigen::VectorXd::Zero(nu_);
   rhs_ = Eigen::VectorXd::Zero(nu_);
   udS_ = Eigen::VectorXd::Zero(nu_);
-  tmpS_ = Eigen::VectorXd::Zero(std::max<Eigen::Index>(nu_, 1));
   rows3_ = Eigen::MatrixXd::Zero(3, nu_);
   C0_.setIdentity();
   lowRank_ = setUpLowRank();
@@ -484,7 +482,7 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
   const double* q = y;
   const Eigen::Vector3d v = uS_.head<3>(), w = uS_.segment<3>(3);
   // The rigid rows of the generalized momenta dT/du = (M_c + E^T dQ E) u (all f_vel needs).
-  auto pr = p_.head<6>();
+  Vector6d pr;
   if (lowRank_) {
     pr.noalias() = McFull_.topRows<6>() * uS_;
     if (nw_ > 0) {
@@ -498,8 +496,8 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
   rhs_.setZero(); // becomes f_ext + f_control - f_vel - K q - D u
 
   // Rigid rows (Boltzmann-Hamel, eq. 1-2): omega x p_v and omega x p_w + v x p_v.
-  rhs_.head<3>() -= w.cross(p_.head<3>());
-  rhs_.segment<3>(3) -= w.cross(p_.segment<3>(3)) + v.cross(p_.head<3>());
+  rhs_.head<3>() -= w.cross(pr.head<3>());
+  rhs_.segment<3>(3) -= w.cross(pr.tail<3>()) + v.cross(pr.head<3>());
 
   for (Part& p : parts_) {
     const Eigen::Vector3d f = p.p.head<3>(), tau = p.p.tail<3>();

@@ -259,7 +259,7 @@ private:
   Eigen::MatrixXd dQ_, Cap_;          // nw x nw
   std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> capLu_; // factors Cap_
   Eigen::VectorXd wv_, sv_, capT_, capR_;
-  Eigen::VectorXd uS_, p_, rhs_, udS_, tmpS_;
+  Eigen::VectorXd uS_, rhs_, udS_;
   Eigen::MatrixXd rows3_; // 3 x nu (massMatrix's axis change)
   Eigen::Matrix3d C0_;
 };
