@@ -95,9 +95,22 @@ double NewmarkIntegrator::weightedNorm(const Eigen::VectorXd& du) const {
   return std::sqrt(s / static_cast<double>(std::max<Eigen::Index>(nu_, 1)));
 }
 
+StepStatus NewmarkIntegrator::advance(double tEnd, double maxStep, std::optional<double> jump) {
+  if (!(maxStep > 0)) throw std::invalid_argument("Newmark: step must be > 0");
+  const double from = t_;
+  const auto steps =
+      std::max(1L, static_cast<long>(std::ceil((tEnd - from) / maxStep * (1 - 1e-12))));
+  const double h = (tEnd - from) / static_cast<double>(steps);
+  for (long i = 1; i < steps; ++i)
+    if (const StepStatus st = stepTo(from + static_cast<double>(i) * h); st != StepStatus::Ok)
+      return st;
+  return stepTo(tEnd, jump);
+}
+
 StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   const double h = tEnd - t_;
   if (!(h > 0)) throw std::invalid_argument("Newmark: step must be > 0");
+  h_ = h;
   // The left limit at a jump: the steps are f = F for t >= T0, so the previous double sees f(T0-).
   const double tEval = jump ? std::nextafter(std::min(*jump, tEnd), -HUGE_VAL) : tEnd;
   if (massUpdateSteps_ > 0) sys_.freezeMass(stats_.steps % massUpdateSteps_ != 0);

@@ -47,8 +47,13 @@ public:
   StepStatus stepTo(double tEnd, std::optional<double> jump = std::nullopt);
   /// stepTo(time() + h).
   StepStatus step(double h) { return stepTo(t_ + h); }
+  /// Whole steps of at most maxStep to tEnd, the last ending exactly there (with the jump, if
+  /// any). Stops at the first step that fails.
+  StepStatus advance(double tEnd, double maxStep, std::optional<double> jump = std::nullopt);
 
   double time() const { return t_; }
+  /// Size of the last step taken or tried.
+  double stepSize() const { return h_; }
   const Eigen::VectorXd& state() const { return y_; }
   const NewmarkStatistics& statistics() const { return stats_; }
 
@@ -63,7 +68,7 @@ private:
   double rtol_, atol_;
   int massUpdateSteps_;
   Eigen::Index nq_, nu_;
-  double t_ = 0, hMatrix_ = 0;
+  double t_ = 0, h_ = 0, hMatrix_ = 0;
   bool matrixValid_ = false;
   Eigen::VectorXd k_, d_;                 // per speed
   Eigen::VectorXd y_, yd_, yNew_, ydNew_; // state and its derivative, step n and iterate

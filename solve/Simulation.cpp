@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cvode/cvode.h>
-#include <limits>
 #include <nvector/nvector_serial.h>
 #include <optional>
 #include <sstream>
@@ -225,32 +224,20 @@ void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulati
         pieces.push_back({j, j});
     }
     pieces.push_back({times[k], atPrint});
-    double from = times[k - 1];
-    for (const Piece& piece : pieces) {
-      const double to = piece.end;
-      const auto steps = static_cast<long>(std::ceil((to - from) / o.step * (1 - 1e-12)));
-      const double h = (to - from) / static_cast<double>(std::max(steps, 1L));
-      for (long i = 1; i <= steps; ++i) {
-        const double t = nm.time();
-        const StepStatus st = nm.stepTo(i == steps ? to : from + static_cast<double>(i) * h,
-                                        i == steps ? piece.jump : std::nullopt);
-        if (st == StepStatus::Ok) continue;
-        if (st == StepStatus::NotConverged) {
-          std::ostringstream m;
-          m << "the Newmark iteration did not converge in a step of " << h << " (shorten step)";
-          out.fail(SimulationStatus::IntegratorFailure, t, m.str());
-        } else {
-          const EvaluationStatus why = st == StepStatus::SingularMass
-                                           ? EvaluationStatus::SingularMass
-                                           : EvaluationStatus::NonFinite;
-          out.fail(Recorder::statusOf(why), t, Recorder::describe(why));
-        }
-        break;
-      }
-      if (out.res.status != SimulationStatus::Success) break;
-      from = to;
+    StepStatus st = StepStatus::Ok;
+    for (const Piece& piece : pieces)
+      if ((st = nm.advance(piece.end, o.step, piece.jump)) != StepStatus::Ok) break;
+    if (st == StepStatus::NotConverged) {
+      std::ostringstream m;
+      m << "the Newmark iteration did not converge in a step of " << nm.stepSize()
+        << " (shorten step)";
+      out.fail(SimulationStatus::IntegratorFailure, nm.time(), m.str());
+    } else if (st != StepStatus::Ok) {
+      const EvaluationStatus why = st == StepStatus::SingularMass ? EvaluationStatus::SingularMass
+                                                                  : EvaluationStatus::NonFinite;
+      out.fail(Recorder::statusOf(why), nm.time(), Recorder::describe(why));
     }
-    if (out.res.status != SimulationStatus::Success) break;
+    if (st != StepStatus::Ok) break;
     if (!out.output(times[k], nm.state())) break;
     if (o.progress) o.progress(times[k], times[k] / o.duration);
   }
