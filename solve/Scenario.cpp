@@ -3,6 +3,7 @@
 #include "solve/detail/SolverSections.hpp"
 #include "solve/detail/TomlTable.hpp"
 #include "synth/ModalDatabase.hpp"
+#include "synth/Participation.hpp"
 #include "synth/ModalInvariants.hpp"
 #include "synth/StationBoundary.hpp"
 
@@ -320,8 +321,7 @@ std::vector<std::int64_t> resolveModes(const ComponentRef& r, const synth::Compo
   std::vector<std::int64_t> out;
   switch (r.modes.kind) {
   case ModeChoice::Kind::All:
-    for (std::int64_t m = 0; m < n; ++m)
-      if (!isRigid(m)) out.push_back(m);
+    out = synth::elasticModes(c);
     break;
   case ModeChoice::Kind::Selected:
     if (!c.selection)
