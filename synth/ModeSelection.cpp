@@ -80,8 +80,8 @@ Ranking mpfRanking(const InterfaceParticipation& p, std::vector<Direction> direc
   std::vector<Direction> rigidOnly;
   for (int j = 0; j < 6; ++j) {
     const auto d = static_cast<Direction>(j);
-    if (p.rigidTotal[j] > 0 && p.mpf.col(j).sum() - elasticMpf(p, d) > 1e-6 &&
-        elasticMpf(p, d) <= 1e-6)
+    const double elastic = elasticMpf(p, d);
+    if (p.rigidTotal[j] > 0 && p.mpf.col(j).sum() - elastic > 1e-6 && elastic <= 1e-6)
       rigidOnly.push_back(d);
   }
   std::vector<Direction> refused;
