@@ -29,6 +29,13 @@ const char* toString(IntegratorKind k) {
   return "?";
 }
 
+std::optional<IntegratorKind> integratorFromString(std::string_view s) {
+  for (const IntegratorKind k :
+       {IntegratorKind::Adams, IntegratorKind::BDF, IntegratorKind::Newmark})
+    if (s == toString(k)) return k;
+  return std::nullopt;
+}
+
 const char* toString(SimulationStatus s) {
   switch (s) {
   case SimulationStatus::Success:

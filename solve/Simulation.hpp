@@ -13,22 +13,26 @@
 
 #include <Eigen/Dense>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace flexdyn::solve {
 
 enum class IntegratorKind { Adams, BDF, Newmark };
 const char* toString(IntegratorKind k);
+/// "adams", "bdf" or "newmark" (toString's names); nothing for any other text.
+std::optional<IntegratorKind> integratorFromString(std::string_view s);
 
 struct SimulationOptions {
   double duration = 0;       // end time (from t = 0)
   double outputInterval = 0; // print interval; 0: 100 intervals
   IntegratorKind integrator = IntegratorKind::Adams;
   double rtol = 1e-8, atol = 1e-10;
-  double maxStep = 0;       // 0: no limit (CVODE)
-  double step = 0;          // Newmark: the fixed step (> 0)
-  int massUpdateSteps = 0;  // 0: M(q) at every evaluation; k: refactor every k steps
+  double maxStep = 0;      // 0: no limit (CVODE)
+  double step = 0;         // Newmark: the fixed step (> 0)
+  int massUpdateSteps = 0; // 0: M(q) at every evaluation; k: refactor every k steps
   /// Called at each output time with the fraction done (progress reports).
   std::function<void(double t, double fraction)> progress;
 };
@@ -41,8 +45,8 @@ struct SimulationResult {
   std::string message; // failures: what and when
   double failureTime = 0;
   std::vector<double> time;
-  std::vector<Eigen::VectorXd> states;  // y at each output time
-  std::vector<Snapshot> snapshots;      // accelerations and loads at each output time
+  std::vector<Eigen::VectorXd> states; // y at each output time
+  std::vector<Snapshot> snapshots;     // accelerations and loads at each output time
   long steps = 0, rhsEvaluations = 0, failedSteps = 0;
   double wallSeconds = 0;
 };

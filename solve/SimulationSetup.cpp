@@ -180,9 +180,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
   const SimulationSpec& m = s.simulation;
   out.options.duration = m.duration;
   out.options.outputInterval = m.outputInterval;
-  out.options.integrator = m.integrator == "bdf"       ? IntegratorKind::BDF
-                           : m.integrator == "newmark" ? IntegratorKind::Newmark
-                                                       : IntegratorKind::Adams;
+  out.options.integrator = integratorFromString(m.integrator).value(); // checked by the reader
   out.options.step = m.step;
   out.options.rtol = m.rtol;
   out.options.atol = m.atol;

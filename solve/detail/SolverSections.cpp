@@ -1,6 +1,7 @@
 #include "solve/detail/SolverSections.hpp"
 
 #include "solve/ForceHistory.hpp"
+#include "solve/Simulation.hpp"
 
 #include <cmath>
 #include <set>
@@ -132,7 +133,7 @@ void readSolverSections(TableReader& top, Scenario& s) {
     m.outputInterval = positive(*t, "output_interval", 0.0);
     if (m.outputInterval > m.duration) t->fail("output_interval", "longer than the duration");
     if (auto i = t->optionalString("integrator")) {
-      if (*i != "adams" && *i != "bdf" && *i != "newmark")
+      if (!integratorFromString(*i))
         t->fail("integrator", "'" + *i + "': expected \"adams\", \"bdf\" or \"newmark\"");
       m.integrator = *i;
     }
