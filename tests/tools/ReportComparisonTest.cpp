@@ -33,12 +33,8 @@ using flexdyn::test::runFlexdyn;
 using flexdyn::test::slurp;
 using Result = flexdyn::test::RunResult;
 using flexdyn::test::column;
-
-double peak(const std::vector<double>& v, std::size_t n) {
-  double p = 0.0;
-  for (std::size_t k = 0; k < n; ++k) p = std::max(p, std::abs(v[k]));
-  return p;
-}
+using flexdyn::test::maxDifference;
+using flexdyn::test::peak;
 
 double rmsDifference(const std::vector<double>& a, const std::vector<double>& b, std::size_t n) {
   double s = 0.0;
@@ -239,7 +235,7 @@ TEST_F(ReportComparison, Figure18ByNewmarkOnThePlanarStationConvergesToAdams) {
   ASSERT_NE(text.find(key), std::string::npos);
   const std::string path = "/loads/plus_y/modal_acceleration/moment";
   const std::vector<double> ref = column(ResultsReader(dir_ / "fig18_adams.h5"), path, 2);
-  const double pk = peak(ref, ref.size());
+  const double pk = peak(ref);
   std::vector<double> err;
   for (const std::string h : {"0.001", "0.0005"}) {
     std::string t = text;
@@ -250,9 +246,7 @@ TEST_F(ReportComparison, Figure18ByNewmarkOnThePlanarStationConvergesToAdams) {
     const ResultsReader nm(dir_ / "fig18_newmark.h5");
     const std::vector<double> v = column(nm, path, 2);
     ASSERT_EQ(v.size(), ref.size());
-    double e = 0;
-    for (std::size_t k = 0; k < v.size(); ++k) e = std::max(e, std::abs(v[k] - ref[k]));
-    err.push_back(e / pk);
+    err.push_back(maxDifference(v, ref) / pk);
     for (double vz : column(nm, "/states/velocity", 2)) ASSERT_EQ(vz, 0.0); // locked (planar xy)
   }
   std::printf("Figure 18 by Newmark against Adams: %.2e, %.2e of the peak at 1, 0.5 ms\n", err[0],

@@ -1,8 +1,12 @@
 #pragma once
-// One time history out of a results file, for the end-to-end comparisons.
+// One time history out of a results file, and its peak and differences, for the end-to-end
+// comparisons.
 #include "solve/ResultsReader.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,6 +22,21 @@ inline std::vector<double> column(const solve::ResultsReader& r, const std::stri
   std::vector<double> v(s.dims[0]);
   for (std::size_t k = 0; k < v.size(); ++k) v[k] = s.values[k * stride + inner];
   return v;
+}
+
+/// max |v_k| over the first n samples (all by default).
+inline double peak(const std::vector<double>& v, std::size_t n = SIZE_MAX) {
+  double p = 0.0;
+  for (std::size_t k = 0; k < std::min(n, v.size()); ++k) p = std::max(p, std::abs(v[k]));
+  return p;
+}
+
+/// max |a_k - b_k| over the first n samples of a (all by default).
+inline double maxDifference(const std::vector<double>& a, const std::vector<double>& b,
+                            std::size_t n = SIZE_MAX) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < std::min(n, a.size()); ++k) d = std::max(d, std::abs(a[k] - b[k]));
+  return d;
 }
 
 } // namespace flexdyn::test

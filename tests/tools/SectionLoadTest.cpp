@@ -71,18 +71,6 @@ rtol = 1e-8
 atol = 1e-11
 )";
 
-double maxAbs(const std::vector<double>& v) {
-  double m = 0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return m;
-}
-
-double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
-  double m = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) m = std::max(m, std::abs(a[k] - b[k]));
-  return m;
-}
-
 } // namespace
 
 TEST(SectionLoad, ConsistentMassCutMatchesTheElementForce) {
@@ -103,20 +91,20 @@ TEST(SectionLoad, ConsistentMassCutMatchesTheElementForce) {
   const std::vector<double> m = column(sim, "/loads/left/sections/quarter_span/moment", 2);
   const std::vector<double> vFe = column(fe, "/elements/forces", 7);  // shear1_b
   const std::vector<double> mFe = column(fe, "/elements/forces", 10); // moment1_b
-  const double vPeak = maxAbs(vFe), mPeak = maxAbs(mFe);
+  const double vPeak = flexdyn::test::peak(vFe), mPeak = flexdyn::test::peak(mFe);
   ASSERT_GT(vPeak, 0.1);
   ASSERT_GT(mPeak, 0.5);
   // Measured 0.13 % and 0.02 %; leaving out M(outboard, inboard) gives 4.1 % and 0.8 %.
-  EXPECT_LT(maxDifference(v, vFe), 5e-3 * vPeak);
-  EXPECT_LT(maxDifference(m, mFe), 5e-3 * mPeak);
+  EXPECT_LT(flexdyn::test::maxDifference(v, vFe), 5e-3 * vPeak);
+  EXPECT_LT(flexdyn::test::maxDifference(m, mFe), 5e-3 * mPeak);
   // By modal displacement (sum_k w_k^2 xi_k L_k^cut, the same rows of M): with every mode kept
   // the two methods are the same load (measured 0.14 % and 0.02 % from the transient).
   const std::vector<double> vd =
       column(sim, "/loads/left/sections/quarter_span/modal_displacement/force", 1);
   const std::vector<double> md =
       column(sim, "/loads/left/sections/quarter_span/modal_displacement/moment", 2);
-  EXPECT_LT(maxDifference(vd, vFe), 5e-3 * vPeak);
-  EXPECT_LT(maxDifference(md, mFe), 5e-3 * mPeak);
+  EXPECT_LT(flexdyn::test::maxDifference(vd, vFe), 5e-3 * vPeak);
+  EXPECT_LT(flexdyn::test::maxDifference(md, mFe), 5e-3 * mPeak);
   // The Figure 6 style listing carries the section loads by both methods.
   const std::string listing = flexdyn::test::slurp(dir / "cut.txt");
   for (const char* rowName : {"SECTION LOADS (APPENDAGE AXES, ABOUT THE CUT)",

@@ -121,8 +121,7 @@ TEST_F(SimulateCommand, NewmarkRunFollowsTheAdamsRun) {
   const flexdyn::solve::ResultsReader adams(dir_ / "t3_adams.h5");
   const std::string path = "/loads/beam/modal_displacement/force";
   const std::vector<double> ref = flexdyn::test::column(adams, path, 1);
-  double peak = 0;
-  for (double v : ref) peak = std::max(peak, std::abs(v));
+  const double peak = flexdyn::test::peak(ref);
   std::vector<double> err;
   for (const char* h : {"0.0001", "0.00005"}) {
     const std::string name = std::string("t3_newmark_") + h;
@@ -134,9 +133,7 @@ TEST_F(SimulateCommand, NewmarkRunFollowsTheAdamsRun) {
     const std::vector<double> v =
         flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / (name + ".h5")), path, 1);
     ASSERT_EQ(v.size(), ref.size());
-    double e = 0;
-    for (std::size_t k = 0; k < v.size(); ++k) e = std::max(e, std::abs(v[k] - ref[k]));
-    err.push_back(e / peak);
+    err.push_back(flexdyn::test::maxDifference(v, ref) / peak);
   }
   std::printf("Newmark against Adams, max |dF| / peak: %.2e (h = 0.1 ms), %.2e (h = 0.05 ms)\n",
               err[0], err[1]);
