@@ -14,13 +14,12 @@
 #include "synth/LinearAssembly.hpp"
 #include "synth/ModalDatabase.hpp"
 #include "synth/StationBoundary.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <gtest/gtest.h>
 #include <memory>
-#include <sstream>
 #include <unistd.h>
 
 using namespace flexdyn;
@@ -38,13 +37,6 @@ synth::ComponentModes tBeamPart(fem::TBeamSpec::Part part, bool planar, int nmod
   o.nmodes = nmodes;
   if (part == fem::TBeamSpec::Part::Appendage) o.interfaceGrid = fem::tBeamGrids(s).appendageRoot;
   return synth::extractComponentModes(fem::readDeckText(fem::tBeamDeck(s), name + ".bdf"), o);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 /// `text` with its one occurrence of `from` replaced.
@@ -83,7 +75,8 @@ protected:
                                   const std::string& mask) {
     // The shipped Figures 17-18 scenario, with an in-plane load that also excites ty and rz
     // and a 0.5 s run.
-    std::string text = slurp(fs::path(FLEXDYN_SOURCE_DIR) / "data/scenarios/fig18_t_beam.toml");
+    std::string text =
+        test::slurp(fs::path(FLEXDYN_SOURCE_DIR) / "data/scenarios/fig18_t_beam.toml");
     text = replaceOnce(text, "component = \"centre\"", "component = \"" + component + "\"");
     text = replaceOnce(text, "modes = [7, 8, 9, 10, 11, 12, 13, 14, 15, 16]", "modes = " + modes);
     text = replaceOnce(text, "planar = \"xy\"", mask);

@@ -7,28 +7,16 @@
 #include "solve/Scenario.hpp"
 #include "solve/Simulation.hpp"
 #include "solve/SimulationSetup.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <gtest/gtest.h>
-#include <sstream>
 #include <unistd.h>
 
 using namespace flexdyn;
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-} // namespace
 
 TEST(Simulation, Table3FirstOutputStepEqualsTheLinearAssembly) {
   // Issue 5: simulate's first output step agrees with the linear assembly to 1e-8.
@@ -40,11 +28,12 @@ TEST(Simulation, Table3FirstOutputStepEqualsTheLinearAssembly) {
                           " --out table1_table3_cantilever.h5 --component cantilever --nmodes 10 "
                           "--interface 1 --normalize grid:41,2 -q > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  const std::string text = slurp(src / "data/scenarios/table3_simulate.toml");
+  const std::string text = test::slurp(src / "data/scenarios/table3_simulate.toml");
   const solve::Scenario s = solve::parseScenario(text, dir / "table3_simulate.toml");
   solve::SimulationSetup setup = solve::buildSimulation(s);
   setup.options.duration = 0.05;
-  const solve::SimulationResult r = solve::simulate(*setup.system, setup.initialState, setup.options);
+  const solve::SimulationResult r =
+      solve::simulate(*setup.system, setup.initialState, setup.options);
   ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
 
   const solve::Structure st = solve::buildStructure(s);
@@ -53,7 +42,8 @@ TEST(Simulation, Table3FirstOutputStepEqualsTheLinearAssembly) {
   ASSERT_EQ(r.time.at(0), 0.0);
   EXPECT_NEAR(s0.acceleration[1], ref.acceleration[0], 1e-8 * std::abs(ref.acceleration[0]));
   for (int i = 0; i < 5; ++i)
-    EXPECT_NEAR(s0.acceleration[6 + i], ref.acceleration[1 + i], 1e-8 * std::abs(ref.acceleration[1 + i]));
+    EXPECT_NEAR(s0.acceleration[6 + i], ref.acceleration[1 + i],
+                1e-8 * std::abs(ref.acceleration[1 + i]));
   EXPECT_NEAR(s0.modalAcceleration[0].force.y(), ref.interfaceLoads[0].force.y(),
               1e-8 * std::abs(ref.interfaceLoads[0].force.y()));
   EXPECT_NEAR(s0.modalAcceleration[0].moment.z(), ref.interfaceLoads[0].moment.z(),
@@ -105,8 +95,8 @@ TEST(Simulation, AppendageDrivenThroughSeveralTurnsMatchesRigidBodyTheory) {
   tb.c = beam->rigid.cg.x(); // interface grid 1 at the origin of the beam
   tb.Ia = beam->rigid.inertia(2, 2);
   ASSERT_NEAR(tb.c, 4.0, 1e-9);
-  const synth::AppendageModel am{"boom", beam, {}, std::nullopt, Eigen::Vector3d(2, 1, 0),
-                                 Eigen::Matrix3d::Identity()};
+  const synth::AppendageModel am{
+      "boom", beam, {}, std::nullopt, Eigen::Vector3d(2, 1, 0), Eigen::Matrix3d::Identity()};
   const double T = 20.0, half = 10.0;
   std::vector<solve::ForceHistory> drive{solve::ForceHistory::parse(
       "step:" + std::to_string(T) + " + step:" + std::to_string(-2 * T) + "@" +
@@ -132,15 +122,16 @@ TEST(Simulation, AppendageDrivenThroughSeveralTurnsMatchesRigidBodyTheory) {
     const double t = r.time[k];
     const double Tt = (t < half ? T : (t < 2 * half ? -T : 0.0));
     if (std::abs(t - half) > 1e-9 && k > 0)
-      worstTorque = std::max(worstTorque, std::abs(r.snapshots[k].modalAcceleration[0].moment.z() + Tt) / T);
+      worstTorque =
+          std::max(worstTorque, std::abs(r.snapshots[k].modalAcceleration[0].moment.z() + Tt) / T);
     worstMomentum = std::max(worstMomentum, sys.linearMomentum(y).norm());
     maxRate = std::max(maxRate, std::abs(y[sys.nq() + sys.hingeOffset(0)]));
   }
   const double thetaEnd = r.states.back()[hq];
   std::printf("hinge turned %.2f rad (%.1f turns); station yaw %.4f rad; max |psi - theory| = %.2e "
               "rad; drive reaction error %.1e\n",
-              thetaEnd, thetaEnd / (2 * M_PI), 2 * std::atan2(r.states.back()[6], r.states.back()[3]),
-              worst, worstTorque);
+              thetaEnd, thetaEnd / (2 * M_PI),
+              2 * std::atan2(r.states.back()[6], r.states.back()[3]), worst, worstTorque);
   EXPECT_GT(thetaEnd, 2 * M_PI); // through 360 degrees
   EXPECT_LT(worst, 1e-7);
   EXPECT_LT(worstTorque, 1e-8);
@@ -151,20 +142,26 @@ TEST(Simulation, ErrorConvergesWithTheTolerance) {
   // CVODE's error control: the global error of a hinged, flexible system at t = 2 s falls in
   // proportion to the tolerance (log-log slope near 1) for Adams and BDF; the reference is an
   // Adams run at rtol 1e-13.
-  const auto core = test::beamComponent("core", [] {
-    fem::UniformBeamSpec s;
-    s.elements = 6;
-    s.boundary = fem::UniformBeamSpec::Boundary::Free;
-    s.cantileverF1 = 0.1;
-    s.mass = 40;
-    return s;
-  }(), 8);
-  const auto wing = test::beamComponent("wing", [] {
-    fem::UniformBeamSpec s;
-    s.elements = 6;
-    s.cantileverF1 = 0.3;
-    return s;
-  }(), 2);
+  const auto core = test::beamComponent(
+      "core",
+      [] {
+        fem::UniformBeamSpec s;
+        s.elements = 6;
+        s.boundary = fem::UniformBeamSpec::Boundary::Free;
+        s.cantileverF1 = 0.1;
+        s.mass = 40;
+        return s;
+      }(),
+      8);
+  const auto wing = test::beamComponent(
+      "wing",
+      [] {
+        fem::UniformBeamSpec s;
+        s.elements = 6;
+        s.cantileverF1 = 0.3;
+        return s;
+      }(),
+      2);
   synth::StationModel st;
   st.name = "core";
   st.component = core;
@@ -190,7 +187,8 @@ TEST(Simulation, ErrorConvergesWithTheTolerance) {
   const Eigen::VectorXd ref = endState(solve::IntegratorKind::Adams, 1e-13);
   for (auto kind : {solve::IntegratorKind::Adams, solve::IntegratorKind::BDF}) {
     std::vector<double> err;
-    for (double tol : {1e-5, 1e-7, 1e-9}) err.push_back((endState(kind, tol) - ref).norm() / ref.norm());
+    for (double tol : {1e-5, 1e-7, 1e-9})
+      err.push_back((endState(kind, tol) - ref).norm() / ref.norm());
     const double slope = std::log10(err[0] / err[2]) / 4.0;
     std::printf("%s: relative errors %.2e (1e-5), %.2e (1e-7), %.2e (1e-9): slope %.2f\n",
                 solve::toString(kind), err[0], err[1], err[2], slope);
