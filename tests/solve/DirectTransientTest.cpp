@@ -373,7 +373,7 @@ TEST(DirectTransient, Figure14FreeBeamQuarterSpanShear) {
   }
   EXPECT_LT(worst, 1e-9);
   mean /= r.time.back();
-  EXPECT_NEAR(mean, 0.25, 0.02);
+  EXPECT_NEAR(mean, 0.2375, 0.02); // rigid share of grids 1..10: 2.375 slug x 0.1 ft/s^2
   EXPECT_GT(peak, 0.3);
   EXPECT_LT(peak, 0.8);
   // Rigid-body check: mean acceleration of the beam F/M = 0.1 -> mid-span displacement

@@ -11,6 +11,7 @@
 // modes, 2 cantilever modes per appendage) by modal acceleration and by modal displacement,
 // against -M1 at end A of the appendage's root element of the 79-grid model: peak within 5 %.
 #include "solve/ResultsReader.hpp"
+#include "tests/tools/ModalStepResponse.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
@@ -58,6 +59,14 @@ double mean(const std::vector<double>& v, std::size_t n) {
   double s = 0.0;
   for (std::size_t k = 0; k < n; ++k) s += v[k];
   return s / static_cast<double>(n);
+}
+
+/// Every mode of the 40-element lumped free beam, unit step at mid-span (grid 21 T2), the
+/// inertial sum over grids 1..10 (x < 5 ft): V1 of element 10, end B, exact in time.
+flexdyn::test::ModalStepResponse freeBeamQuarterSpanShear(const fs::path& deck) {
+  std::vector<flexdyn::fem::Dof> cut;
+  for (int g = 1; g <= 10; ++g) cut.push_back({g, 2});
+  return flexdyn::test::ModalStepResponse(deck.string(), {21, 2}, cut);
 }
 
 class ReportComparison : public ::testing::Test {
@@ -143,18 +152,18 @@ TEST_F(ReportComparison, Figure14QuarterSpanShearSynthesisAgainstDirectTransient
       100.0 * rmsN / pn, pfs, pff, 100.0 * (pfs / pff - 1.0), 100.0 * rmsF / pff, mean(vs, n),
       mean(vf, n), vs[0], vf[0]);
   // The brief's criteria. Peak: met against the HHT reference. RMS < 10 % of the peak: met
-  // band-limited only; the raw RMS (10.8 % HHT, 12.3 % Newmark) is bounded as a regression
+  // band-limited only; the raw RMS (11.2 % HHT, 12.3 % Newmark) is bounded as a regression
   // check (docs/validation.md, "Figures 13-14").
   EXPECT_NEAR(ps / pf, 1.0, 0.05);
   EXPECT_NEAR(pfs / pff, 1.0, 0.05);
   EXPECT_LT(rmsF, 0.10 * pff);
   EXPECT_LT(rms, 0.12 * pf);
   EXPECT_LT(rmsN, 0.13 * pn);
-  // Qualitative (Figure 14): a small initial value, the rigid share 2.5 slug x 0.1 ft/s^2 as the
+  // Qualitative (Figure 14): a small initial value, the rigid share 2.375 slug x 0.1 ft/s^2 as the
   // mean, and the peak is positive and near twice the rigid share.
   EXPECT_LT(std::abs(vs[0]), 0.1 * ps);
-  EXPECT_NEAR(mean(vs, n), 0.25, 0.03);
-  EXPECT_NEAR(mean(vf, n), 0.25, 0.03);
+  EXPECT_NEAR(mean(vs, n), 0.2375, 0.01);
+  EXPECT_NEAR(mean(vf, n), 0.2375, 0.01);
   EXPECT_EQ(*std::max_element(vs.begin(), vs.begin() + n), ps);
   // The mid-span of both models translates rigidly on average: F t^2 / (2 M) at the end.
   // The report's second method (Figure 13): the shear from the retained modes' displacements,
@@ -173,6 +182,117 @@ TEST_F(ReportComparison, Figure14QuarterSpanShearSynthesisAgainstDirectTransient
   const double rigid = 0.64 * 0.64 / 20.0;
   EXPECT_NEAR(ysim.back() / rigid, 1.0, 0.05);
   EXPECT_NEAR(yfe.back() / rigid, 1.0, 0.05);
+
+  // The same mesh exact in time (every one of its modes superposed, ModalStepResponse): the limit
+  // the direct transient converges to as dt -> 0 (checked in Figure14ExactModalReference...).
+  // Against it the raw criteria are out of reach of any 5-mode model: keeping the mesh's own
+  // first 5 symmetric modes, exact in frequency and shape, leaves 7.7 % RMS and a peak 14 % low
+  // (the modes above carry the spikes), and the synthesis' 5th symmetric mode, 3 % high (Table 1),
+  // is out of phase after 80 cycles. Measured: synthesis -9.4 % peak, 12.5 % RMS; the HHT
+  // reference itself is 10.4 % RMS from its own limit (docs/validation.md, "Figures 13-14").
+  const auto beam = freeBeamQuarterSpanShear(dir_ / "free_beam_40_lumped.bdf");
+  const auto responding = beam.respondingElasticModes();
+  ASSERT_GE(responding.size(), 6u);
+  const std::vector<Eigen::Index> five(responding.begin(), responding.begin() + 5);
+  std::vector<double> ve(n), v5(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ve[k] = beam.exact(sim.time()[k]);
+    v5[k] = beam.byAcceleration(sim.time()[k], five);
+  }
+  const double pe = peak(ve, n);
+  std::printf(
+      "Figure 14 against the exact mesh response (peak %.5f): synthesis peak %+.2f %%, "
+      "RMS %.2f %%; HHT reference peak %+.2f %%, RMS %.2f %%; Newmark(1.25e-4) RMS %.2f %%; "
+      "first 5 symmetric modes exactly: peak %+.2f %%, RMS %.2f %%\n",
+      pe, 100.0 * (ps / pe - 1.0), 100.0 * rmsDifference(vs, ve, n) / pe, 100.0 * (pf / pe - 1.0),
+      100.0 * rmsDifference(vf, ve, n) / pe, 100.0 * rmsDifference(vn, ve, n) / pe,
+      100.0 * (peak(v5, n) / pe - 1.0), 100.0 * rmsDifference(v5, ve, n) / pe);
+  EXPECT_GT(rmsDifference(v5, ve, n), 0.07 * pe);
+  EXPECT_LT(peak(v5, n), 0.9 * pe);
+  EXPECT_LT(rmsDifference(vs, ve, n), 0.13 * pe);
+  EXPECT_GT(ps, 0.88 * pe);
+}
+
+TEST_F(ReportComparison, Figure14ExactModalReferenceIsTheLimitOfTheDirectTransient) {
+  // ModalStepResponse (a dense eigen-solution of the condensed mesh, superposed in closed form)
+  // against `flexdyn transient` with Newmark at dt = 2.5 and 1.25 us over 10 ms (w_max dt <= 0.025
+  // for the mesh's top mode, 1572 Hz): the difference falls at second order to 2e-4 of the peak
+  // (measured 8.4e-4, 2.1e-4: ratio 4.00), so each is right and the transient's limit is the
+  // exact response.
+  const auto beam = freeBeamQuarterSpanShear(dir_ / "free_beam_40_lumped.bdf");
+  EXPECT_EQ(beam.rigidModes(), 3);                         // tx, ty, rz of the planar beam
+  EXPECT_NEAR(beam.omega(3) / (2.0 * M_PI), 3.1755, 1e-4); // the mesh's fundamental
+  EXPECT_NEAR(beam.exact(0.0), 0.0, 1e-9);                 // no force on grids 1..10
+  double error[2], p = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const std::string dt = i == 0 ? "0.0000025" : "0.00000125";
+    Result r = runFlexdyn("transient free_beam_40_lumped.bdf --load 21,2,step:1 --dt " + dt +
+                              " --duration 0.01 --output-interval 0.00025 --elements 10 "
+                              "--out fig14_fine.h5",
+                          dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const ResultsReader fe(dir_ / "fig14_fine.h5");
+    const std::vector<double> vf = column(fe, "/elements/forces", 7);
+    std::vector<double> ve(vf.size());
+    for (std::size_t k = 0; k < vf.size(); ++k) ve[k] = beam.exact(fe.time()[k]);
+    p = peak(ve);
+    error[i] = maxDifference(vf, ve);
+  }
+  ASSERT_GT(p, 0.05);
+  std::printf("Figure 14 exact reference: peak %.5f over 10 ms; Newmark max difference %.3e, "
+              "%.3e of it (order %.2f)\n",
+              p, error[0] / p, error[1] / p, std::log2(error[0] / error[1]));
+  EXPECT_NEAR(std::log2(error[0] / error[1]), 2.0, 0.1);
+  EXPECT_LT(error[1], 3e-4 * p);
+}
+
+TEST_F(ReportComparison, Figure13OneCantileverModeAgainstOneFreeFreeMode) {
+  // The report's Figure 13: the synthesis with one cantilever mode per side (eq. 32) against the
+  // free beam's first free-free mode alone (eq. 33), both load methods. Here eq. 33 is taken on
+  // the same 40-element mesh (ModalStepResponse, mode 1 at 3.1755 Hz); the synthesis is the
+  // Figure 14 scenario with modes = [1]. The report: "excellent agreement", and "minor
+  // differences in force magnitude ... between the two methods". Measured: peaks +2.0 % (modal
+  // acceleration) and -4.8 % (modal displacement), RMS 3.3 % and 4.2 % of the peak.
+  std::string text = slurp(dir_ / "fig14.toml");
+  for (std::size_t at; (at = text.find("modes = [1, 2, 3, 4, 5]")) != std::string::npos;)
+    text.replace(at, 23, "modes = [1]");
+  std::ofstream(dir_ / "fig13.toml") << text;
+  Result r = runFlexdyn("simulate fig13.toml --out fig13_sim.h5", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const ResultsReader sim(dir_ / "fig13_sim.h5");
+  const std::vector<double> ma = column(sim, "/loads/left/sections/quarter_span/force", 1);
+  const std::vector<double> md =
+      column(sim, "/loads/left/sections/quarter_span/modal_displacement/force", 1);
+  const auto beam = freeBeamQuarterSpanShear(dir_ / "free_beam_40_lumped.bdf");
+  const std::vector<Eigen::Index> first{beam.respondingElasticModes().front()};
+  ASSERT_NEAR(beam.omega(first[0]) / (2.0 * M_PI), 3.1755, 1e-4);
+  const double window = 2.0 / 3.1755;
+  const std::size_t n = static_cast<std::size_t>(
+      std::upper_bound(sim.time().begin(), sim.time().end(), window) - sim.time().begin());
+  std::vector<double> fa(n), fd(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    fa[k] = beam.byAcceleration(sim.time()[k], first);
+    fd[k] = beam.byDisplacement(sim.time()[k], first);
+  }
+  const double pa = peak(fa, n), pd = peak(fd, n);
+  std::printf("Figure 13: one cantilever mode against one free-free mode: modal acceleration "
+              "peaks %.5f, %.5f (%+.2f %%), RMS %.2f %%; modal displacement peaks %.5f, %.5f "
+              "(%+.2f %%), RMS %.2f %%\n",
+              peak(ma, n), pa, 100.0 * (peak(ma, n) / pa - 1.0),
+              100.0 * rmsDifference(ma, fa, n) / pa, peak(md, n), pd,
+              100.0 * (peak(md, n) / pd - 1.0), 100.0 * rmsDifference(md, fd, n) / pd);
+  EXPECT_NEAR(peak(ma, n) / pa, 1.0, 0.03);
+  EXPECT_LT(rmsDifference(ma, fa, n), 0.05 * pa);
+  EXPECT_NEAR(peak(md, n) / pd, 1.0, 0.06);
+  EXPECT_LT(rmsDifference(md, fd, n), 0.06 * pd);
+  // Both models: the displacement method starts at zero, the acceleration method at a small
+  // negative value (the residual mass of the missing modes), and the two differ by a few %.
+  EXPECT_EQ(md[0], 0.0);
+  EXPECT_EQ(fd[0], 0.0);
+  EXPECT_LT(ma[0], 0.0);
+  EXPECT_LT(fa[0], 0.0);
+  EXPECT_NEAR(peak(ma, n) / peak(md, n), 1.0, 0.05);
+  EXPECT_NEAR(pa / pd, 1.0, 0.06);
 }
 
 TEST_F(ReportComparison, Figure18InteractionMomentBothMethodsAgainstDirectTransient) {

@@ -102,7 +102,7 @@ TEST_F(TransientCli, Figure14DeckGivesQuarterSpanShear) {
   double mean = 0;
   for (size_t k = 0; k < 1001; ++k)
     mean += forces.values[(k * 2 + 0) * 12 + 7] / 1001.0; // element 10, end B, shear 1
-  EXPECT_NEAR(mean, 0.25, 0.03); // rigid-body share: 2.5 slug of 10 under 1 lbf
+  EXPECT_NEAR(mean, 0.2375, 0.02); // rigid-body share: 2.375 slug (grids 1..10) of 10 under 1 lbf
   EXPECT_EQ(h5::readStringAttribute(f, "method"), "hht");
   EXPECT_DOUBLE_EQ(h5::readDoubleAttribute(f, "hht_alpha"), -0.05);
 }
