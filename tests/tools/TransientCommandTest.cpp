@@ -56,9 +56,23 @@ TEST_F(TransientCli, HelpListsTheOptions) {
   const RunResult r = flexdyn("transient --help");
   EXPECT_EQ(r.status, 0);
   for (const char* opt : {"--load", "--dt", "--duration", "--method", "--alpha", "--rayleigh",
-                          "--spc", "--grids", "--output-interval", "--out"})
+                          "--spc", "--grids", "--output-interval", "--out", "--quiet"})
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   EXPECT_NE(flexdyn("--help").out.find("transient"), std::string::npos);
+}
+
+TEST_F(TransientCli, ProgressOnStderrUnlessQuiet) {
+  // 4000 steps: progress lines and the closing summary on stderr; -q leaves stderr empty.
+  const std::string run =
+      "transient " + sdof_ + " --load 1,1,step:10 --dt 0.001 --duration 4 --out o.h5";
+  const RunResult loud = flexdyn(run);
+  ASSERT_EQ(loud.status, 0) << loud.err;
+  EXPECT_NE(loud.err.find("flexdyn transient: 100%"), std::string::npos) << loud.err;
+  EXPECT_NE(loud.err.find("wrote o.h5"), std::string::npos) << loud.err;
+  const RunResult quiet = flexdyn(run + " -q");
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_TRUE(fs::exists(dir_ / "o.h5"));
 }
 
 TEST_F(TransientCli, SdofStepRunWritesTheLayout) {

@@ -78,7 +78,8 @@ int runTransient(const std::vector<std::string>& args) {
       "elements", po::value<std::string>(), "CBAR/CBEAM to output (default: all)")(
       "output-interval", po::value<double>(&opt.outputInterval)->default_value(0.0),
       "output every this much time, a multiple of dt (default: every step)")(
-      "out", po::value<std::string>()->required(), "results file (HDF5) to write");
+      "out", po::value<std::string>()->required(),
+      "results file (HDF5) to write")("quiet,q", po::bool_switch(), "no progress on stderr");
   po::positional_options_description pos;
   pos.add("deck", 1);
   po::variables_map vm;
@@ -123,8 +124,9 @@ int runTransient(const std::vector<std::string>& args) {
   const fem::StructuralMatrices g = fem::assemble(model);
   const fem::ConstrainedSystem a = fem::applyConstraints(model, g, copt);
 
-  opt.progress = [](const solve::TransientProgress& p) {
-    if (p.steps < 2000) return; // short runs: no progress lines
+  const bool quiet = vm["quiet"].as<bool>();
+  opt.progress = [quiet](const solve::TransientProgress& p) {
+    if (quiet || p.steps < 2000) return; // short runs: no progress lines
     std::fprintf(stderr, "flexdyn transient: %3ld%%  step %ld of %ld  t = %g\n",
                  100 * p.step / p.steps, p.step, p.steps, p.time);
   };
@@ -134,17 +136,17 @@ int runTransient(const std::vector<std::string>& args) {
 
   const std::string out = vm["out"].as<std::string>();
   std::string command = "flexdyn transient";
-  for (const std::string& s : args)
-    command += " " + s;
+  for (const std::string& s : args) command += " " + s;
   const solve::TransientRunInfo info{"flexdyn " FLEXDYN_VERSION, loadText, command};
   writeAtomically(out, [&](const std::filesystem::path& tmp) {
     solve::writeTransientResults(tmp, model, opt, res, info);
   });
-  std::fprintf(stderr,
-               "flexdyn transient: %zu a-set DOFs, %ld steps (%s), factor %.3f s, loop %.3f s; "
-               "wrote %s\n",
-               a.dofs.size(), res.steps, solve::toString(opt.method), res.factorSeconds,
-               res.loopSeconds, out.c_str());
+  if (!quiet)
+    std::fprintf(stderr,
+                 "flexdyn transient: %zu a-set DOFs, %ld steps (%s), factor %.3f s, loop %.3f s; "
+                 "wrote %s\n",
+                 a.dofs.size(), res.steps, solve::toString(opt.method), res.factorSeconds,
+                 res.loopSeconds, out.c_str());
   return 0;
 }
 
