@@ -52,8 +52,7 @@ double oneNorm(const Eigen::SparseMatrix<double>& A) {
   double n = 0.0;
   for (Index j = 0; j < A.outerSize(); ++j) {
     double c = 0.0;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
-      c += std::abs(it.value());
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) c += std::abs(it.value());
     n = std::max(n, c);
   }
   return n;
@@ -86,9 +85,17 @@ RealModeSolver::RealModeSolver(const SparseMatrix& K, const SparseMatrix& M,
   for (Index j = 0; j < K_.rows(); ++j) {
     const double m = M_.coeff(j, j), k = K_.coeff(j, j);
     if (m > 0.0 && k > 0.0) diagonalQuotient_ = std::min(diagonalQuotient_, k / m);
-    if (m > 0.0) ++massDofs_;
+    if (m > 0.0) ++finiteModes_;
   }
   if (!std::isfinite(diagonalQuotient_)) diagonalQuotient_ = 1.0;
+  // A small model may carry mass of lower rank than its DOFs with mass (a CONM2 offset without
+  // inertia): the Lanczos basis, in range(M), cannot be longer than rank(M).
+  if (K_.rows() <= kDenseRankSize && finiteModes_ > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> m(Eigen::MatrixXd(M_),
+                                                           Eigen::EigenvaluesOnly);
+    const double top = m.eigenvalues().cwiseAbs().maxCoeff();
+    finiteModes_ = (m.eigenvalues().array() > 1e-12 * top).count();
+  }
 }
 
 RealModeSolver::~RealModeSolver() = default;
@@ -149,8 +156,7 @@ struct SolveSession {
     for (const Pair& p : found)
       if (std::abs(p.lambda - lambda) <= window + 1e-4 * std::abs(p.lambda)) near.push_back(&p);
     for (int pass = 0; pass < 2; ++pass)
-      for (const Pair* p : near)
-        phi -= mDot(p->phi, phi) * p->phi;
+      for (const Pair* p : near) phi -= mDot(p->phi, phi) * p->phi;
     const double norm2 = mDot(phi, phi);
     if (!(norm2 > 0.25)) return; // duplicate of a mode already held
     phi /= std::sqrt(norm2);
@@ -162,8 +168,7 @@ struct SolveSession {
     std::mt19937_64 rng(opt.seed + static_cast<std::uint64_t>(runIndex));
     std::normal_distribution<double> g;
     Eigen::VectorXd v(n);
-    for (Index i = 0; i < n; ++i)
-      v(i) = g(rng);
+    for (Index i = 0; i < n; ++i) v(i) = g(rng);
     return v;
   }
 
@@ -176,7 +181,7 @@ struct SolveSession {
   /// [lower, upper). Returns the span of converged Ritz values (all of them).
   Window lanczos(int nev, bool& arpackError) {
     // range(OP) has dimension rank(M) ≤ (DOFs with mass): a Lanczos basis cannot be longer.
-    const int dim = static_cast<int>(std::min<Index>(n, s.massDofs_));
+    const int dim = static_cast<int>(std::min<Index>(n, s.finiteModes_));
     const int nevRun = std::clamp(nev, 1, std::max(1, dim - 1));
     const int ncv =
         std::min(dim, std::max(static_cast<int>(std::ceil(opt.lanczosBasisFactor * nevRun)) + 1,
@@ -245,8 +250,7 @@ struct SolveSession {
   double lambdaOfRank(int count) const {
     if (static_cast<int>(found.size()) < count) return kInf;
     std::vector<double> l;
-    for (const Pair& p : found)
-      l.push_back(p.lambda);
+    for (const Pair& p : found) l.push_back(p.lambda);
     std::nth_element(l.begin(), l.begin() + (count - 1), l.end());
     return l[count - 1];
   }
@@ -365,13 +369,11 @@ struct SolveSession {
   void orthonormalizeCluster(std::size_t i, std::size_t j) {
     const Index m = static_cast<Index>(j - i);
     Eigen::MatrixXd Phi(n, m);
-    for (Index c = 0; c < m; ++c)
-      Phi.col(c) = found[i + c].phi;
+    for (Index c = 0; c < m; ++c) Phi.col(c) = found[i + c].phi;
     Eigen::MatrixXd MPhi(n, m);
     for (int pass = 0; pass < 2; ++pass) // modified Gram–Schmidt in ⟨x, y⟩ = xᵀMy
       for (Index c = 0; c < m; ++c) {
-        for (Index q = 0; q < c; ++q)
-          Phi.col(c) -= MPhi.col(q).dot(Phi.col(c)) * Phi.col(q);
+        for (Index q = 0; q < c; ++q) Phi.col(c) -= MPhi.col(q).dot(Phi.col(c)) * Phi.col(q);
         MPhi.col(c) = s.M_ * Phi.col(c);
         const double nrm = std::sqrt(Phi.col(c).dot(MPhi.col(c)));
         Phi.col(c) /= nrm;
@@ -392,14 +394,13 @@ struct SolveSession {
 
 RealModeResult RealModeSolver::solve(const ModeRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Index n = K_.rows();
   using Kind = ModeRequest::Kind;
   switch (request.kind) {
   case Kind::Lowest:
-    if (request.count < 1 || request.count >= n)
+    if (request.count < 1 || request.count > finiteModes_)
       throw EigenArgumentError("RealModeSolver: lowest-mode count " +
                                std::to_string(request.count) + " outside [1, " +
-                               std::to_string(n - 1) + "]");
+                               std::to_string(finiteModes_) + "] (the finite modes: rank(M))");
     break;
   case Kind::BelowFrequency:
     if (!(request.upperHz > 0.0))

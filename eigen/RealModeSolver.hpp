@@ -101,7 +101,8 @@ public:
   RealModeSolver(const SparseMatrix& K, const SparseMatrix& M, RealModeOptions options = {});
   ~RealModeSolver();
 
-  /// Throws EigenArgumentError for an impossible request (count < 1 or ≥ n, f2 ≤ f1, f < 0).
+  /// Throws EigenArgumentError for an impossible request (count < 1 or > finiteModes(),
+  /// f2 ≤ f1, f < 0).
   RealModeResult solve(const ModeRequest& request);
 
   RealModeResult lowest(int count) { return solve(ModeRequest::lowest(count)); }
@@ -113,6 +114,10 @@ public:
   const RealModeOptions& options() const { return options_; }
   RealModeOptions& options() { return options_; }
   Eigen::Index size() const { return K_.rows(); }
+  /// An upper bound on the finite modes, rank(M): exact up to kDenseRankSize DOFs (a dense
+  /// eigen-solution of M), the DOFs with M_ii > 0 above that.
+  Eigen::Index finiteModes() const { return finiteModes_; }
+  static constexpr Eigen::Index kDenseRankSize = 300;
 
 private:
   SparseMatrix K_, M_;
@@ -120,7 +125,7 @@ private:
   ShiftInvertOperator op_;
   double normK_ = 0.0, normM_ = 0.0; ///< ‖·‖₁ for backward errors
   double diagonalQuotient_ = 1.0;    ///< min K_ii / M_ii over M_ii > 0
-  Eigen::Index massDofs_ = 0;        ///< DOFs with M_ii > 0: bounds rank(M)
+  Eigen::Index finiteModes_ = 0;     ///< bounds rank(M): see finiteModes()
 
   friend struct SolveSession;
 };

@@ -207,16 +207,19 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   const Index r = rigid.cols();
   rep.rigidBodyMotions = static_cast<int>(r);
 
-  eig::ModeRequest request = requestOf(model, o);
-  const int requested = request.count;
-  if (request.kind == eig::ModeRequest::Kind::Lowest) {
-    // One mode beyond the rigid ones, so that a mechanism shows as an extra zero mode.
-    request.count = std::max<int>(request.count, static_cast<int>(r) + 1);
-    request.count = std::min<int>(request.count, static_cast<int>(a.dofs.size()) - 1);
-  }
   eig::RealModeOptions ro;
   ro.progress = o.progress;
   eig::RealModeSolver solver(a.K, a.M, ro);
+  eig::ModeRequest request = requestOf(model, o);
+  int requested = request.count;
+  if (request.kind == eig::ModeRequest::Kind::Lowest) {
+    // As many as rank(M) or more: every finite mode (as EIGRL ND beyond the a-set).
+    const int finite = static_cast<int>(solver.finiteModes());
+    rep.everyMode = requested >= finite;
+    requested = std::min(requested, finite);
+    // One mode beyond the rigid ones, so that a mechanism shows as an extra zero mode.
+    request.count = std::min(std::max<int>(requested, static_cast<int>(r) + 1), finite);
+  }
   eig::RealModeResult res = solver.solve(request);
   if (res.status == eig::SolveStatus::FactorizationFailed)
     throw ModeExtractionError(

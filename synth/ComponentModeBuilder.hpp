@@ -40,6 +40,7 @@ struct ModeExtractionReport {
   int rigidBodyMotions = 0; // rigid motions the constraints allow (6 free-free, 0 cantilever)
   double rigidResidual = 0; // max ||K d|| / (||K|| ||d||) of the built rigid-body vectors
   double maxBackwardError = 0;
+  bool everyMode = false;    // --nmodes reached the DOFs with mass: every finite mode returned
   eig::RealModeResult solve; // the solver's outcome (shapes moved out)
 };
 

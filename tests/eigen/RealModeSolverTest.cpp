@@ -1,5 +1,6 @@
 // RealModeSolver on uniform Euler–Bernoulli beams: closed-form frequencies, residuals,
 // M-orthonormality, Sturm counts, f_max and band requests against a dense reference solve.
+#include "eigen/EigenError.hpp"
 #include "eigen/RealModeSolver.hpp"
 
 #include "BeamMatrices.hpp"
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -25,11 +27,9 @@ void expectGoodModes(const BeamMatrices& b, const RealModeResult& r, Eigen::Inde
   for (Eigen::Index c = firstElastic; c < r.size(); ++c)
     EXPECT_LT(relativeResidual(b.K, b.M, r, c), std::max(1e-8, 2 * residualFloor(b.K, b.M, r, c)))
         << "mode " << c;
-  for (Eigen::Index c = 0; c < r.size(); ++c)
-    EXPECT_LT(r.backwardErrors(c), 1e-14) << c;
+  for (Eigen::Index c = 0; c < r.size(); ++c) EXPECT_LT(r.backwardErrors(c), 1e-14) << c;
   EXPECT_LT(orthonormalityError(b.M, r.shapes), 1e-10);
-  for (Eigen::Index c = 1; c < r.size(); ++c)
-    EXPECT_LE(r.eigenvalues(c - 1), r.eigenvalues(c));
+  for (Eigen::Index c = 1; c < r.size(); ++c) EXPECT_LE(r.eigenvalues(c - 1), r.eigenvalues(c));
 }
 
 // The dense reference (Cholesky of M, then a standard symmetric solve) has an absolute error
@@ -84,8 +84,7 @@ TEST(RealModeSolver, FreeFreeBeamRigidAndElasticModes) {
     EXPECT_EQ(countZeroModes(r.frequenciesHz), 2); // planar: heave and pitch
     const double f1 = beamOmega(kFreeFreeBetaL[0], kL, kEI, kMass) / (2 * std::numbers::pi);
     EXPECT_EQ(countZeroModes(r.frequenciesHz, f1, 1e-4), 2);
-    for (int i = 0; i < 2; ++i)
-      EXPECT_LT(std::abs(r.frequenciesHz(i)), 1e-4 * f1) << i;
+    for (int i = 0; i < 2; ++i) EXPECT_LT(std::abs(r.frequenciesHz(i)), 1e-4 * f1) << i;
     for (int i = 0; i < 5; ++i) {
       const double exact = beamOmega(kFreeFreeBetaL[i], kL, kEI, kMass);
       EXPECT_NEAR(std::sqrt(r.eigenvalues(i + 2)) / exact, 1.0, closedFormTolerance(model)) << i;
@@ -111,13 +110,77 @@ TEST(RealModeSolver, BelowFrequencyReturnsEveryModeBelowFmax) {
     ASSERT_EQ(r.size(), 25) << "batch " << batch;
     EXPECT_EQ(r.sturmCount, 25);
     EXPECT_NEAR(r.sturmUpper, std::pow(2 * std::numbers::pi * fmax, 2), 1e-5 * r.sturmUpper);
-    for (int i = 0; i < 25; ++i)
-      EXPECT_NEAR(r.eigenvalues(i), dense(i), denseTol(dense, i)) << i;
+    for (int i = 0; i < 25; ++i) EXPECT_NEAR(r.eigenvalues(i), dense(i), denseTol(dense, i)) << i;
     expectGoodModes(b, r, 0);
     if (batch == 4) {
       EXPECT_GE(r.factorizations, 5);
     }
   }
+}
+
+TEST(RealModeSolver, EveryFiniteModeOfASmallModel) {
+  // A request for all of them: Lanczos holds at most rank(M) - 1 pairs per run, so the last one
+  // comes from a second shift; the Sturm count checks that none is missing. Consistent mass:
+  // rank n; lumped (massless rotations): rank n/2, and the dense reference is the condensed one.
+  const auto c = planarBeam(12, kL, kEI, kMass, MassModel::Consistent, Support::Cantilever);
+  RealModeSolver consistent(c.K, c.M);
+  ASSERT_EQ(consistent.finiteModes(), c.K.rows());
+  const RealModeResult rc = consistent.lowest(static_cast<int>(c.K.rows()));
+  ASSERT_EQ(rc.status, SolveStatus::Success) << rc.message;
+  ASSERT_EQ(rc.size(), c.K.rows());
+  EXPECT_EQ(rc.sturmCount, c.K.rows());
+  const Eigen::VectorXd dense = denseEigenvalues(c.K, c.M);
+  for (Eigen::Index i = 0; i < rc.size(); ++i)
+    EXPECT_NEAR(rc.eigenvalues(i), dense(i), denseTol(dense, static_cast<int>(i))) << i;
+  expectGoodModes(c, rc, 0);
+  EXPECT_THROW(consistent.lowest(static_cast<int>(c.K.rows()) + 1), EigenArgumentError);
+
+  const auto l = planarBeam(12, kL, kEI, kMass, MassModel::Lumped, Support::Cantilever);
+  RealModeSolver lumped(l.K, l.M);
+  ASSERT_EQ(lumped.finiteModes(), 12);
+  const RealModeResult rl = lumped.lowest(12);
+  ASSERT_EQ(rl.status, SolveStatus::Success) << rl.message;
+  ASSERT_EQ(rl.size(), 12);
+  EXPECT_EQ(rl.sturmCount, 12);
+  // K_c = K_ww - K_wt K_tt^-1 K_tw on the translations (even DOFs), M_ww = diag.
+  const Eigen::MatrixXd K(l.K), M(l.M);
+  std::vector<Eigen::Index> w, t;
+  for (Eigen::Index i = 0; i < K.rows(); ++i) (i % 2 == 0 ? w : t).push_back(i);
+  const Eigen::MatrixXd Kc = K(w, w) - K(w, t) * K(t, t).ldlt().solve(K(t, w));
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Kc + Kc.transpose()),
+                                                                     M(w, w));
+  for (Eigen::Index i = 0; i < 12; ++i)
+    EXPECT_NEAR(rl.eigenvalues(i), es.eigenvalues()(i), denseTol(es.eigenvalues(), int(i))) << i;
+  EXPECT_LT(orthonormalityError(l.M, rl.shapes), 1e-10);
+  EXPECT_THROW(lumped.lowest(13), EigenArgumentError);
+}
+
+TEST(RealModeSolver, MassOfLowerRankThanItsDofs) {
+  // One grid, springs on all six DOFs, a point mass 1 at r = (1, 0, 0) without inertia:
+  // M = T^T T with T = [I, -r~] has rank 3, though five diagonal entries are non-zero. The
+  // Lanczos basis must stay within rank(M); the three finite modes against the dense solution
+  // of M x = mu K x (omega^2 = 1/mu).
+  Eigen::Matrix<double, 3, 6> T = Eigen::Matrix<double, 3, 6>::Zero();
+  T.leftCols<3>().setIdentity();
+  T(1, 5) = 1.0; // -r~ for r = x: v_y = theta_z, v_z = -theta_y
+  T(2, 4) = -1.0;
+  const Eigen::MatrixXd Md = T.transpose() * T;
+  Eigen::VectorXd k(6);
+  k << 400, 500, 600, 700, 800, 900;
+  const SparseMatrix K = Eigen::MatrixXd(k.asDiagonal()).sparseView(), M = Md.sparseView();
+  RealModeSolver solver(K, M);
+  EXPECT_EQ(solver.finiteModes(), 3);
+  const RealModeResult r = solver.lowest(3);
+  ASSERT_EQ(r.status, SolveStatus::Success) << r.message;
+  ASSERT_EQ(r.size(), 3);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Md, Eigen::MatrixXd(K));
+  std::vector<double> ref;
+  for (Eigen::Index i = 0; i < 6; ++i)
+    if (es.eigenvalues()(i) > 1e-12) ref.push_back(1.0 / es.eigenvalues()(i));
+  std::sort(ref.begin(), ref.end());
+  ASSERT_EQ(ref.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.eigenvalues(i), ref[i], 1e-10 * ref[i]) << i;
+  EXPECT_THROW(solver.lowest(4), EigenArgumentError);
 }
 
 TEST(RealModeSolver, BandRequest) {
@@ -132,8 +195,7 @@ TEST(RealModeSolver, BandRequest) {
   ASSERT_EQ(r.status, SolveStatus::Success) << r.message;
   ASSERT_EQ(r.size(), 12);
   EXPECT_EQ(r.sturmCount, 12);
-  for (int i = 0; i < 12; ++i)
-    EXPECT_NEAR(r.eigenvalues(i) / dense(8 + i), 1.0, 1e-9) << i;
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(r.eigenvalues(i) / dense(8 + i), 1.0, 1e-9) << i;
   expectGoodModes(b, r, 0);
 
   // A band starting at 0 includes the rigid modes.
@@ -151,8 +213,7 @@ TEST(RealModeSolver, UserShiftAboveSpectrumIsLowered) {
   RealModeSolver solver(b.K, b.M, opts);
   const RealModeResult r = solver.lowest(4);
   ASSERT_EQ(r.status, SolveStatus::Success) << r.message;
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(r.eigenvalues(i), dense(i), denseTol(dense, i));
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.eigenvalues(i), dense(i), denseTol(dense, i));
 }
 
 TEST(RealModeSolver, ManyModesBelowFmaxOnALargerModel) {

@@ -51,7 +51,7 @@ TEST(SolverStatus, BadArgumentsThrow) {
   EXPECT_THROW(RealModeSolver(upper, b.M), EigenArgumentError); // one triangle only
   RealModeSolver solver(b.K, b.M);
   EXPECT_THROW(solver.lowest(0), EigenArgumentError);
-  EXPECT_THROW(solver.lowest(static_cast<int>(b.K.rows())), EigenArgumentError);
+  EXPECT_THROW(solver.lowest(static_cast<int>(b.K.rows()) + 1), EigenArgumentError); // > rank M
   EXPECT_THROW(solver.belowFrequency(-1.0), EigenArgumentError);
   EXPECT_THROW(solver.band(5.0, 2.0), EigenArgumentError);
 }

@@ -126,6 +126,31 @@ TEST(ComponentModeBuilder, FreeFreeBeamHasRigidModesFirstThenBetaLRoots) {
   expectEigenProperties(model, c);
 }
 
+TEST(ComponentModeBuilder, NmodesBeyondTheMassRankGivesEveryFiniteMode) {
+  // A lumped planar free beam of 8 elements: a-set T1, T2, R3 on 9 grids (27 DOFs), mass on the
+  // 18 translations only, so 18 finite modes (3 rigid). --nmodes 18 and 100 both return all 18
+  // and say so; 17 does not. The top mode against the Sturm count and the eigen residual.
+  fem::UniformBeamSpec s;
+  s.elements = 8;
+  s.boundary = fem::UniformBeamSpec::Boundary::Free;
+  s.planar = true;
+  s.coupledMass = false;
+  const fem::Model model = fem::readDeckText(fem::uniformBeamDeck(s), "lumped.bdf");
+  for (int n : {17, 18, 100}) {
+    synth::ModeExtractionOptions o;
+    o.component = "lumped";
+    o.nmodes = n;
+    synth::ModeExtractionReport rep;
+    const synth::ComponentModes c = synth::extractComponentModes(model, o, &rep);
+    EXPECT_EQ(rep.aDofs, 27);
+    EXPECT_EQ(rep.everyMode, n >= 18) << n;
+    ASSERT_EQ(c.frequencyHz.size(), std::min(n, 18)) << n;
+    EXPECT_EQ(rep.solve.sturmCount, std::min(n, 18)) << n;
+    EXPECT_EQ(c.rigidBodyModes, 3);
+    expectEigenProperties(model, c);
+  }
+}
+
 TEST(ComponentModeBuilder, FreeFreeFrameSixRigidModes) {
   fem::LatticeSpec s;
   s.nx = 3;
@@ -185,11 +210,9 @@ TEST(ComponentModeBuilder, UnitTipNormalisationGivesQuarterMass) {
   o.nmodes = 5;
   o.normalization = "grid:101,2";
   const synth::ComponentModes c = synth::extractComponentModes(model, o);
-  for (Index j = 0; j < 5; ++j)
-    EXPECT_NEAR(c.generalizedMass[j], 1.25, 2e-3) << j;
+  for (Index j = 0; j < 5; ++j) EXPECT_NEAR(c.generalizedMass[j], 1.25, 2e-3) << j;
   const Index tip = 6 * 100 + 1; // grid 101, T2
-  for (Index j = 0; j < 5; ++j)
-    EXPECT_NEAR(c.shapes(tip, j), 1.0, 1e-12);
+  for (Index j = 0; j < 5; ++j) EXPECT_NEAR(c.shapes(tip, j), 1.0, 1e-12);
 }
 
 TEST(ComponentModeBuilder, MechanismIsReportedWithItsDofs) {

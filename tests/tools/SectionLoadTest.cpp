@@ -4,14 +4,15 @@
 // the inertial wrench outboard of the cut is M(outboard, :) a, which includes the mass coupling
 // of the element that spans the cut (solve/AppendageInvariants.hpp, partInvariants); by the
 // equilibrium of the outboard grids it equals the stiffness force at the cut end of that element,
-// the CBAR end forces of `flexdyn transient`. A smooth load (half-sine, 0.1 s) keeps the one mode
-// ARPACK cannot return (29 of the 30 a-set DOFs) quasi-static, so the comparison is tight.
+// the CBAR end forces of `flexdyn transient`. Each cantilever keeps every one of its 30 modes
+// (`--nmodes 30`: the rank of its a-set mass), so the comparison is tight.
 #include "solve/ResultsReader.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -94,17 +95,22 @@ TEST(SectionLoad, ConsistentMassCutMatchesTheElementForce) {
   const double vPeak = flexdyn::test::peak(vFe), mPeak = flexdyn::test::peak(mFe);
   ASSERT_GT(vPeak, 0.1);
   ASSERT_GT(mPeak, 0.5);
-  // Measured 0.13 % and 0.02 %; leaving out M(outboard, inboard) gives 4.1 % and 0.8 %.
+  // Measured 0.15 % and 0.02 %; leaving out M(outboard, inboard) gives 4.1 % and 0.8 %.
   EXPECT_LT(flexdyn::test::maxDifference(v, vFe), 5e-3 * vPeak);
   EXPECT_LT(flexdyn::test::maxDifference(m, mFe), 5e-3 * mPeak);
   // By modal displacement (sum_k w_k^2 xi_k L_k^cut, the same rows of M): with every mode kept
-  // the two methods are the same load (measured 0.14 % and 0.02 % from the transient).
+  // the two methods are the same load (measured 0.15 % and 0.02 % from the transient).
   const std::vector<double> vd =
       column(sim, "/loads/left/sections/quarter_span/modal_displacement/force", 1);
   const std::vector<double> md =
       column(sim, "/loads/left/sections/quarter_span/modal_displacement/moment", 2);
   EXPECT_LT(flexdyn::test::maxDifference(vd, vFe), 5e-3 * vPeak);
   EXPECT_LT(flexdyn::test::maxDifference(md, mFe), 5e-3 * mPeak);
+  std::printf(
+      "section loads against the transient, max difference / peak: shear %.2e, moment "
+      "%.2e (modal acceleration), %.2e, %.2e (modal displacement)\n",
+      flexdyn::test::maxDifference(v, vFe) / vPeak, flexdyn::test::maxDifference(m, mFe) / mPeak,
+      flexdyn::test::maxDifference(vd, vFe) / vPeak, flexdyn::test::maxDifference(md, mFe) / mPeak);
   // The Figure 6 style listing carries the section loads by both methods.
   const std::string listing = flexdyn::test::slurp(dir / "cut.txt");
   for (const char* rowName : {"SECTION LOADS (APPENDAGE AXES, ABOUT THE CUT)",

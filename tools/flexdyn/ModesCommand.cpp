@@ -127,6 +127,10 @@ int runModes(const std::vector<std::string>& args) {
             << "DOFs: g-set " << report.gDofs << ", a-set " << report.aDofs << ", AUTOSPC "
             << report.autoSpc << "; rigid-body motions " << report.rigidBodyMotions << " (residual "
             << report.rigidResidual << ")\n"
+            << (report.everyMode ? "every finite mode: " + std::to_string(c.frequencyHz.size()) +
+                                       ", the rank of the a-set mass (--nmodes asked for as "
+                                       "many or more)\n"
+                                 : std::string())
             << "Sturm count " << report.solve.sturmCount << " below the top shift; max backward"
             << " error " << report.maxBackwardError << "; " << report.solve.factorizations
             << " factorisations, " << report.solve.seconds << " s\n";
