@@ -19,16 +19,23 @@ StepStatus statusOf(EvaluationStatus e) {
 } // namespace
 
 NewmarkIntegrator::NewmarkIntegrator(CoupledSystem& system, double rtol, double atol,
-                                     int massUpdateSteps)
+                                     int massUpdateSteps, double rhoInfinity)
     : sys_(system), rtol_(rtol), atol_(atol), massUpdateSteps_(massUpdateSteps), nq_(system.nq()),
       nu_(system.nu()) {
   if (!(rtol > 0) || !(atol > 0) || massUpdateSteps < 0)
     throw std::invalid_argument("Newmark: tolerances must be > 0 and mass_update_steps >= 0");
+  if (!(rhoInfinity >= 0.0 && rhoInfinity <= 1.0))
+    throw std::invalid_argument("Newmark: rho_infinity must be in [0, 1]");
+  // Chung-Hulbert, in the form of Arnold and Bruls: second order for every rho_infinity.
+  alphaM_ = (2.0 * rhoInfinity - 1.0) / (rhoInfinity + 1.0);
+  alphaF_ = rhoInfinity / (rhoInfinity + 1.0);
+  gamma_ = 0.5 + alphaF_ - alphaM_;
+  beta_ = 0.25 * (gamma_ + 0.5) * (gamma_ + 0.5);
   k_ = system.speedStiffness();
   d_ = system.speedDamping();
   const Eigen::Index n = system.stateSize();
   y_ = yd_ = yNew_ = ydNew_ = Eigen::VectorXd::Zero(n);
-  u_ = g_ = du_ = Eigen::VectorXd::Zero(nu_);
+  u_ = g_ = du_ = acc_ = c_ = p0_ = Eigen::VectorXd::Zero(nu_);
   M_ = P_ = SK_ = Eigen::MatrixXd::Zero(nu_, nu_);
   S_ = Eigen::MatrixXd::Identity(nu_, nu_);
   llt_.emplace(S_);
@@ -41,18 +48,21 @@ EvaluationStatus NewmarkIntegrator::start(double t, const Eigen::VectorXd& y) {
   y_ = y;
   matrixValid_ = false;
   ++stats_.evaluations;
-  return sys_.derivatives(t, y_.data(), yd_.data());
+  const EvaluationStatus st = sys_.derivatives(t, y_.data(), yd_.data());
+  acc_ = yd_.tail(nu_); // a_0 = u'_0
+  return st;
 }
 
-void NewmarkIntegrator::positions(double h) {
+void NewmarkIntegrator::positions() {
+  // q_n+1 = q_n + h u_n + h^2 (1/2 - beta) a_n + h^2 beta a_n+1 with a_n+1 from u (Newmark's
+  // gamma relation): the increment is p0 + (h beta / gamma) u (trapezoidal: h/2 (u_n + u)).
   const double* qn = y_.data();
-  const double* un = y_.data() + nq_;
   const double* u1 = yNew_.data() + nq_;
   double* q = yNew_.data();
-  for (int i = 0; i < 3; ++i) q[i] = qn[i] + 0.5 * h * (un[i] + u1[i]); // R_o' = v_o (N)
-  // Attitude: rotate by the mean body rate over the step, q' = 1/2 q (x) (0, omega) (eq. 7).
-  const Eigen::Vector3d phi =
-      0.5 * h * Eigen::Vector3d(un[3] + u1[3], un[4] + u1[4], un[5] + u1[5]);
+  for (int i = 0; i < 3; ++i) q[i] = qn[i] + p0_[i] + cq_ * u1[i]; // R_o' = v_o (N)
+  // Attitude: rotate by the increment of the body rate's integral, q' = 1/2 q (x) (0, omega)
+  // (eq. 7): q_n+1 = q_n (x) exp(phi / 2).
+  const Eigen::Vector3d phi(p0_[3] + cq_ * u1[3], p0_[4] + cq_ * u1[4], p0_[5] + cq_ * u1[5]);
   const double angle = phi.norm();
   const double s = angle > 1e-8 ? std::sin(0.5 * angle) / angle : 0.5 - angle * angle / 48.0;
   const Eigen::Quaterniond dq(std::cos(0.5 * angle), s * phi.x(), s * phi.y(), s * phi.z());
@@ -61,7 +71,7 @@ void NewmarkIntegrator::positions(double h) {
   q[4] = qa.x();
   q[5] = qa.y();
   q[6] = qa.z();
-  for (Eigen::Index i = 6; i < nu_; ++i) q[i + 1] = qn[i + 1] + 0.5 * h * (un[i] + u1[i]);
+  for (Eigen::Index i = 6; i < nu_; ++i) q[i + 1] = qn[i + 1] + p0_[i] + cq_ * u1[i];
 }
 
 bool NewmarkIntegrator::updateMatrix(double h) {
@@ -72,8 +82,9 @@ bool NewmarkIntegrator::updateMatrix(double h) {
       M_.col(a).setZero();
       M_(a, a) = 1.0;
     }
+  const double kappa = h * gamma_ * (1.0 - alphaF_) / (1.0 - alphaM_); // dG/du'
   S_ = M_;
-  S_.diagonal().array() += 0.5 * h * d_.array() + 0.25 * h * h * k_.array();
+  S_.diagonal().array() += kappa * d_.array() + kappa * (h * beta_ / gamma_) * k_.array();
   llt_->compute(S_);
   ++stats_.matrixUpdates;
   if (llt_->info() != Eigen::Success) return false;
@@ -115,28 +126,37 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   const double tEval = jump ? std::nextafter(std::min(*jump, tEnd), -HUGE_VAL) : tEnd;
   if (massUpdateSteps_ > 0) sys_.freezeMass(stats_.steps % massUpdateSteps_ != 0);
   const auto un = y_.tail(nu_);
-  const auto an = yd_.tail(nu_);
+  const auto vn = yd_.tail(nu_); // u'_n, and acc_ = a_n
+  // G(u) = u - c - kappa u'(q(u), u) = 0 from (1 - am) a_n+1 + am a_n = (1 - af) u'_n+1 + af u'_n
+  // and u_n+1 = u_n + h (1 - gamma) a_n + h gamma a_n+1 (trapezoidal: c = u_n + h/2 u'_n).
+  const double w = h * gamma_ / (1.0 - alphaM_), kappa = w * (1.0 - alphaF_);
+  c_ = un + (h * (1.0 - gamma_) - w * alphaM_) * acc_ + (w * alphaF_) * vn;
+  cq_ = h * beta_ / gamma_;
+  p0_ = (h * (1.0 - beta_ / gamma_)) * un + (h * h * (0.5 - beta_ / gamma_)) * acc_;
   bool refreshed = false;
   if (!matrixValid_ || std::abs(h - hMatrix_) > 1e-9 * h) { // h: print intervals round it
-    yNew_.tail(nu_) = un + h * an;
-    positions(h);
+    yNew_.tail(nu_) = un + h * vn;
+    positions();
     if (!updateMatrix(h)) return StepStatus::SingularMass;
     refreshed = true;
   }
   // Predictor: the step of the linearised equations (exact for the modal oscillators, however
-  // large h omega), G(u_n + du) ~ M^-1 (S du - h M a_n + h^2/2 K u_n) = 0.
-  g_.noalias() = SK_ * un;
-  du_.noalias() = P_ * an;
-  u_ = un + h * du_ - (0.5 * h * h) * g_;
+  // large h omega), M G(u_n + du) ~ S du - M e + kappa h K (u_n + h (1/2 - beta/gamma) a_n) = 0
+  // with e = h (1 - gamma) a_n - w am a_n + w u'_n (trapezoidal: e = h u'_n).
+  g_ = un + (h * (0.5 - beta_ / gamma_)) * acc_;
+  du_.noalias() = SK_ * g_;
+  g_ = (h * (1.0 - gamma_) - w * alphaM_) * acc_ + w * vn;
+  u_.noalias() = P_ * g_;
+  u_ += un - (kappa * h) * du_;
   double previous = 0;
   for (int it = 0; it < maxIterations; ++it) {
     yNew_.tail(nu_) = u_;
-    positions(h);
+    positions();
     ++stats_.evaluations;
     ++stats_.iterations;
     const EvaluationStatus st = sys_.derivatives(tEval, yNew_.data(), ydNew_.data());
     if (st != EvaluationStatus::Ok) return statusOf(st);
-    g_ = u_ - un - (0.5 * h) * (an + ydNew_.tail(nu_));
+    g_ = u_ - c_ - kappa * ydNew_.tail(nu_);
     du_.noalias() = -P_ * g_;
     if (!du_.allFinite()) return StepStatus::NonFinite;
     const double norm = weightedNorm(du_); // +inf for tolerances below round-off: no convergence
@@ -146,15 +166,19 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
       // (h omega)^2 / 4 of g on a resolved mode, so Newton errors do not build up over the run.
       u_ += du_;
       yNew_.tail(nu_) = u_;
-      positions(h);
+      positions();
+      // a_n+1 from the evaluated u'_n+1 (trapezoidal: a_n+1 = u'_n+1).
+      acc_ = ((1.0 - alphaF_) * ydNew_.tail(nu_) + alphaF_ * vn - alphaM_ * acc_) / (1.0 - alphaM_);
       y_.swap(yNew_);
       yd_.swap(ydNew_);
       t_ = tEnd;
       ++stats_.steps;
-      if (jump) { // the next step starts from the forces after the jump
+      if (jump) { // the next step starts from the forces after the jump; a jumps with u'
         ++stats_.evaluations;
+        acc_ -= yd_.tail(nu_);
         const EvaluationStatus sj = sys_.derivatives(std::max(*jump, tEnd), y_.data(), yd_.data());
         if (sj != EvaluationStatus::Ok) return statusOf(sj);
+        acc_ += yd_.tail(nu_);
       }
       // A matrix gone stale (the configuration has moved on) shows as slower contraction.
       if (it >= 2 || (it == 1 && norm > 0.02 * previous)) matrixValid_ = false;

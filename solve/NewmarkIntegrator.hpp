@@ -1,6 +1,6 @@
 #pragma once
-// Fixed-step Newmark (beta = 1/4, gamma = 1/2, average acceleration) for the coupled system: the
-// trapezoidal rule on its first-order form (docs/theory.md, "Fixed-step Newmark"),
+// Fixed-step Newmark for the coupled system (docs/theory.md, "Fixed-step Newmark"): by default
+// beta = 1/4, gamma = 1/2 (average acceleration), the trapezoidal rule on the first-order form,
 //   u_n+1 = u_n + h/2 (a_n + a_n+1),  a = M(q)^-1 r(t, q, u)  (CoupledSystem::derivatives),
 //   q_n+1 = q_n + h/2 (u_n + u_n+1),  attitude q_n+1 = q_n (x) exp(h w / 2), w the mean body rate,
 // the report's "specified integration time interval" and the direct transient's scheme
@@ -8,14 +8,25 @@
 // numerical damping (a linear undamped system keeps its energy exactly). A mode the step does not
 // resolve (h omega > 1) stays bounded with its period lengthened, its quasi-static response right.
 //
-// Each step solves G(u) = u - u_n - h/2 (a_n + a(q(u), u)) = 0 by modified Newton with
-//   dG/du ~ M^-1 S,  S = M + h/2 D + h^2/4 K   (K, D: the modal stiffness and damping),
-// i.e. du = -P G with P = S^-1 M, formed at one configuration and kept while the iteration
-// converges fast (renewed when it slows, or when h changes), from the step of the linearised
-// equations as predictor. The iteration stops when the weighted RMS of du (weights
-// 1 / (rtol |u| + atol)) is at most 1; u + du is accepted with the a just evaluated. Steps of the
-// applied forces (ForceHistory::jumps) should fall on step ends (stepTo's jump). No heap
-// allocation per step.
+// With rho_infinity < 1, the generalized-alpha method (Chung and Hulbert 1993, in the form of
+// Arnold and Bruls 2007 for a configuration-dependent M): the equations hold at t_n+1 exactly,
+// M(q_n+1) u'_n+1 = r(t_n+1, q_n+1, u_n+1), and an acceleration-like a filters u',
+//   (1 - am) a_n+1 + am a_n = (1 - af) u'_n+1 + af u'_n,
+//   u_n+1 = u_n + h (1 - gamma) a_n + h gamma a_n+1,
+//   q_n+1 = q_n + h u_n + h^2 (1/2 - beta) a_n + h^2 beta a_n+1  (the attitude by its increment),
+// am = (2 rho - 1)/(rho + 1), af = rho/(rho + 1), gamma = 1/2 + af - am, beta = (gamma + 1/2)^2/4:
+// second order, unconditionally stable, modes with h omega >> 1 damped by rho_infinity per step
+// and resolved ones by O((h omega)^3) per cycle. rho_infinity = 1 is the trapezoidal rule above.
+//
+// Each step solves G(u) = u - c - kappa u'(q(u), u) = 0 (kappa = h gamma (1 - af)/(1 - am), c from
+// step n; trapezoidal: u - u_n - h/2 (u'_n + u')) by modified Newton with
+//   dG/du ~ M^-1 S,  S = M + kappa D + kappa h beta/gamma K   (K, D: the modal stiffness and
+// damping; trapezoidal: M + h/2 D + h^2/4 K), i.e. du = -P G with P = S^-1 M, formed at one
+// configuration and kept while the iteration converges fast (renewed when it slows, or when h
+// changes), from the step of the linearised equations as predictor. The iteration stops when the
+// weighted RMS of du (weights 1 / (rtol |u| + atol)) is at most 1; u + du is accepted with the u'
+// just evaluated. Steps of the applied forces (ForceHistory::jumps) should fall on step ends
+// (stepTo's jump). No heap allocation per step.
 
 #include "solve/CoupledSystem.hpp"
 
@@ -33,8 +44,10 @@ struct NewmarkStatistics {
 class NewmarkIntegrator {
 public:
   /// rtol, atol weight the Newton test; massUpdateSteps > 0 freezes M in the evaluations for that
-  /// many steps (the report's option, as with CVODE). Throws std::invalid_argument for bad values.
-  NewmarkIntegrator(CoupledSystem& system, double rtol, double atol, int massUpdateSteps = 0);
+  /// many steps (the report's option, as with CVODE); rhoInfinity in [0, 1] (1: trapezoidal).
+  /// Throws std::invalid_argument for bad values.
+  NewmarkIntegrator(CoupledSystem& system, double rtol, double atol, int massUpdateSteps = 0,
+                    double rhoInfinity = 1.0);
   NewmarkIntegrator(const NewmarkIntegrator&) = delete;
   NewmarkIntegrator& operator=(const NewmarkIntegrator&) = delete;
 
@@ -58,8 +71,8 @@ public:
   const NewmarkStatistics& statistics() const { return stats_; }
 
 private:
-  /// q_n+1 from q_n and the mean speed (y_ holds step n, yNew_ receives q and u).
-  void positions(double h);
+  /// q_n+1 = q_n + p0 + (h beta / gamma) u_n+1 (y_ holds step n, yNew_ receives q and u).
+  void positions();
   /// P = S^-1 M and S^-1 K at yNew_; false if S is not positive definite.
   bool updateMatrix(double h);
   double weightedNorm(const Eigen::VectorXd& du) const;
@@ -67,13 +80,15 @@ private:
   CoupledSystem& sys_;
   double rtol_, atol_;
   int massUpdateSteps_;
+  double alphaM_, alphaF_, gamma_, beta_;
   Eigen::Index nq_, nu_;
-  double t_ = 0, h_ = 0, hMatrix_ = 0;
+  double t_ = 0, h_ = 0, hMatrix_ = 0, cq_ = 0;
   bool matrixValid_ = false;
   Eigen::VectorXd k_, d_;                 // per speed
   Eigen::VectorXd y_, yd_, yNew_, ydNew_; // state and its derivative, step n and iterate
   Eigen::VectorXd u_, g_, du_;
-  Eigen::MatrixXd M_, S_, P_, SK_;                             // SK = S^-1 K (the predictor)
+  Eigen::VectorXd acc_, c_, p0_;   // a_n; the step's constant parts of G and of q(u)
+  Eigen::MatrixXd M_, S_, P_, SK_; // SK = S^-1 K (the predictor)
   std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>> llt_; // factors S_ in place
   NewmarkStatistics stats_;
 };

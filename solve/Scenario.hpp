@@ -72,8 +72,9 @@ struct AppendageSolverSpec {
 struct SimulationSpec {
   bool present = false;
   double duration = 0, outputInterval = 0;
-  std::string integrator = "adams"; // "adams" | "bdf" | "newmark"
+  std::string integrator = "adams"; // "adams" | "bdf" | "newmark" | "generalized-alpha"
   double rtol = 1e-8, atol = 1e-10, maxStep = 0, step = 0;
+  double rhoInfinity = 0.8; // generalized-alpha
   std::int64_t massUpdateSteps = 0;
   bool motionDependentTerms = false;
   double summaryInterval = 0;

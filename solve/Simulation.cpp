@@ -25,13 +25,19 @@ const char* toString(IntegratorKind k) {
     return "bdf";
   case IntegratorKind::Newmark:
     return "newmark";
+  case IntegratorKind::GeneralizedAlpha:
+    return "generalized-alpha";
   }
   return "?";
 }
 
+bool fixedStep(IntegratorKind k) {
+  return k == IntegratorKind::Newmark || k == IntegratorKind::GeneralizedAlpha;
+}
+
 std::optional<IntegratorKind> integratorFromString(std::string_view s) {
-  for (const IntegratorKind k :
-       {IntegratorKind::Adams, IntegratorKind::BDF, IntegratorKind::Newmark})
+  for (const IntegratorKind k : {IntegratorKind::Adams, IntegratorKind::BDF,
+                                 IntegratorKind::Newmark, IntegratorKind::GeneralizedAlpha})
     if (s == toString(k)) return k;
   return std::nullopt;
 }
@@ -203,7 +209,8 @@ void runCvode(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulation
 
 void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
                 const std::vector<double>& times, Recorder& out) {
-  NewmarkIntegrator nm(system, o.rtol, o.atol, o.massUpdateSteps);
+  NewmarkIntegrator nm(system, o.rtol, o.atol, o.massUpdateSteps,
+                       o.integrator == IntegratorKind::GeneralizedAlpha ? o.rhoInfinity : 1.0);
   const EvaluationStatus s0 = nm.start(0.0, y0);
   if (s0 != EvaluationStatus::Ok) {
     out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
@@ -264,8 +271,11 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
       o.massUpdateSteps < 0)
     throw std::invalid_argument("simulation options: intervals, tolerances and steps must be "
                                 "positive");
-  if (o.integrator == IntegratorKind::Newmark && !(o.step > 0 && std::isfinite(o.step)))
+  if (fixedStep(o.integrator) && !(o.step > 0 && std::isfinite(o.step)))
     throw std::invalid_argument("the Newmark integrator needs a step > 0");
+  if (o.integrator == IntegratorKind::GeneralizedAlpha &&
+      !(o.rhoInfinity >= 0.0 && o.rhoInfinity <= 1.0))
+    throw std::invalid_argument("generalized-alpha: rho_infinity must be in [0, 1]");
   if (y0.size() != system.stateSize() || !y0.allFinite())
     throw std::invalid_argument("initial state: wrong size or non-finite");
   const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
@@ -285,7 +295,7 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
     out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
     return res;
   }
-  if (o.integrator == IntegratorKind::Newmark)
+  if (fixedStep(o.integrator))
     runNewmark(system, y0, o, times, out);
   else
     runCvode(system, y0, o, times, out);

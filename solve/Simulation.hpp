@@ -3,8 +3,9 @@
 // specified integration time interval"). By SUNDIALS CVODE: Adams-Moulton with fixed-point
 // iteration (non-stiff) by default, BDF with Newton and a dense linear solver as an option; error
 // control by relative and absolute tolerances, an optional maximum step, output at a fixed print
-// interval from CVODE's dense output (CV_NORMAL, stop time at the end). Or fixed-step Newmark
-// (solve/NewmarkIntegrator.hpp, the report's fixed interval): the step is the given one shortened
+// interval from CVODE's dense output (CV_NORMAL, stop time at the end). Or fixed-step Newmark or
+// generalized-alpha (solve/NewmarkIntegrator.hpp, the report's fixed interval): the step is the
+// given one shortened
 // so that a whole number of steps fills each print interval; rtol/atol set its Newton test.
 // Numerical failures come back as a status with the time and a message; no result ever holds
 // non-finite values.
@@ -20,10 +21,12 @@
 
 namespace flexdyn::solve {
 
-enum class IntegratorKind { Adams, BDF, Newmark };
+enum class IntegratorKind { Adams, BDF, Newmark, GeneralizedAlpha };
 const char* toString(IntegratorKind k);
-/// "adams", "bdf" or "newmark" (toString's names); nothing for any other text.
+/// "adams", "bdf", "newmark" or "generalized-alpha" (toString's names); nothing for any other.
 std::optional<IntegratorKind> integratorFromString(std::string_view s);
+/// Newmark and generalized-alpha: a fixed step (NewmarkIntegrator); else CVODE.
+bool fixedStep(IntegratorKind k);
 
 struct SimulationOptions {
   double duration = 0;       // end time (from t = 0)
@@ -31,7 +34,8 @@ struct SimulationOptions {
   IntegratorKind integrator = IntegratorKind::Adams;
   double rtol = 1e-8, atol = 1e-10;
   double maxStep = 0;      // 0: no limit (CVODE)
-  double step = 0;         // Newmark: the fixed step (> 0)
+  double step = 0;         // Newmark, generalized-alpha: the fixed step (> 0)
+  double rhoInfinity = 1;  // generalized-alpha: spectral radius at h omega -> infinity, [0, 1]
   int massUpdateSteps = 0; // 0: M(q) at every evaluation; k: refactor every k steps
   /// Called at each output time with the fraction done (progress reports).
   std::function<void(double t, double fraction)> progress;

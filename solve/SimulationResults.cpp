@@ -178,8 +178,10 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
   w.attribute("/", "integrator", std::string(toString(setup.options.integrator)));
   w.attribute("/", "rtol", setup.options.rtol);
   w.attribute("/", "atol", setup.options.atol);
-  if (setup.options.integrator == IntegratorKind::Newmark)
+  if (fixedStep(setup.options.integrator))
     w.attribute("/", "step", setup.options.step); // as given: shortened to fill print intervals
+  if (setup.options.integrator == IntegratorKind::GeneralizedAlpha)
+    w.attribute("/", "rho_infinity", setup.options.rhoInfinity);
   w.attribute("/", "steps", static_cast<std::int64_t>(r.steps));
   w.attribute("/", "rhs_evaluations", static_cast<std::int64_t>(r.rhsEvaluations));
   w.attribute("/", "forces", joined(setup.forceLabels, "; "));

@@ -182,6 +182,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
   out.options.outputInterval = m.outputInterval;
   out.options.integrator = integratorFromString(m.integrator).value(); // checked by the reader
   out.options.step = m.step;
+  out.options.rhoInfinity = m.rhoInfinity;
   out.options.rtol = m.rtol;
   out.options.atol = m.atol;
   out.options.maxStep = m.maxStep;

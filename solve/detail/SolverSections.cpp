@@ -134,20 +134,30 @@ void readSolverSections(TableReader& top, Scenario& s) {
     if (m.outputInterval > m.duration) t->fail("output_interval", "longer than the duration");
     if (auto i = t->optionalString("integrator")) {
       if (!integratorFromString(*i))
-        t->fail("integrator", "'" + *i + "': expected \"adams\", \"bdf\" or \"newmark\"");
+        t->fail("integrator", "'" + *i +
+                                  "': expected \"adams\", \"bdf\", \"newmark\" or "
+                                  "\"generalized-alpha\"");
       m.integrator = *i;
     }
     m.rtol = positive(*t, "rtol", m.rtol);
     m.atol = positive(*t, "atol", m.atol);
     m.maxStep = positive(*t, "max_step", 0.0, true);
     m.step = positive(*t, "step", 0.0);
-    if (m.integrator == "newmark") {
-      if (!t->has("step")) t->fail("integrator", "\"newmark\" needs step (the fixed time step)");
+    if (fixedStep(*integratorFromString(m.integrator))) {
+      if (!t->has("step"))
+        t->fail("integrator", "\"" + m.integrator + "\" needs step (the fixed time step)");
       if (t->has("max_step")) t->fail("max_step", "CVODE's limit: Newmark takes step");
       if (m.step > m.duration) t->fail("step", "longer than the duration");
     } else if (t->has("step")) {
-      t->fail("step",
-              "the fixed step of integrator = \"newmark\" (CVODE chooses its own: max_step)");
+      t->fail("step", "the fixed step of integrator = \"newmark\" or \"generalized-alpha\" "
+                      "(CVODE chooses its own: max_step)");
+    }
+    if (t->has("rho_infinity")) {
+      if (m.integrator != "generalized-alpha")
+        t->fail("rho_infinity", "the numerical damping of integrator = \"generalized-alpha\"");
+      m.rhoInfinity = t->number("rho_infinity");
+      if (!(m.rhoInfinity >= 0.0 && m.rhoInfinity <= 1.0))
+        t->fail("rho_infinity", "must be in [0, 1] (1: no numerical damping, 0: the most)");
     }
     if (auto k = t->optionalInteger("mass_update_steps")) {
       if (*k < 0) t->fail("mass_update_steps", "must be >= 0 (0: every evaluation)");

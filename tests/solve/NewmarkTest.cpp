@@ -14,16 +14,21 @@
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <memory>
 
 using namespace flexdyn;
 
 namespace {
 
-solve::SimulationOptions newmark(double duration, double step, double outputInterval) {
+/// Newmark (rho = 1) or generalized-alpha with that rho_infinity.
+solve::SimulationOptions newmark(double duration, double step, double outputInterval,
+                                 double rho = 1.0) {
   solve::SimulationOptions o;
   o.duration = duration;
   o.outputInterval = outputInterval;
-  o.integrator = solve::IntegratorKind::Newmark;
+  o.integrator =
+      rho < 1.0 ? solve::IntegratorKind::GeneralizedAlpha : solve::IntegratorKind::Newmark;
+  o.rhoInfinity = rho;
   o.step = step;
   o.rtol = 1e-12; // the Newton test: iteration error far below the discretisation error
   o.atol = 1e-14;
@@ -45,17 +50,23 @@ TEST(Newmark, ConvergesAtSecondOrderOnTheHingedFloatingStation) {
   ASSERT_GT(std::abs(yRef[fs.system->hingeOffset(0) + 1] - fs.y0[fs.system->hingeOffset(0) + 1]),
             0.1); // the hinge really turned
 
-  std::vector<double> err;
-  for (double h : {0.04, 0.02, 0.01}) {
-    const solve::SimulationResult r = solve::simulate(*fs.system, fs.y0, newmark(2.0, h, 2.0));
-    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
-    err.push_back((r.states.back() - yRef).cwiseAbs().maxCoeff());
-    std::printf("Newmark h = %.3f: %ld steps, %ld evaluations, max |y - y_ref| = %.3e\n", h,
-                r.steps, r.rhsEvaluations, err.back());
-  }
-  for (std::size_t k = 1; k < err.size(); ++k) { // trapezoidal rule: error ~ h^2
-    const double order = std::log2(err[k - 1] / err[k]);
-    EXPECT_NEAR(order, 2.0, 0.15) << "h halved " << k << " times";
+  // Trapezoidal, and generalized-alpha: error ~ h^2. With rho_inf = 0 the strongest damping of
+  // the modes near h omega ~ 1 leaves h = 0.04 pre-asymptotic (measured order 1.5, then 1.95).
+  for (double rho : {1.0, 0.5, 0.0}) {
+    std::vector<double> err;
+    const double h0 = rho > 0.0 ? 0.04 : 0.02;
+    for (double h : {h0, h0 / 2, h0 / 4}) {
+      const solve::SimulationResult r =
+          solve::simulate(*fs.system, fs.y0, newmark(2.0, h, 2.0, rho));
+      ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+      err.push_back((r.states.back() - yRef).cwiseAbs().maxCoeff());
+      std::printf("rho_inf %.1f, h = %.3f: %ld steps, %ld evaluations, max |y - y_ref| = %.3e\n",
+                  rho, h, r.steps, r.rhsEvaluations, err.back());
+    }
+    for (std::size_t k = 1; k < err.size(); ++k) {
+      const double order = std::log2(err[k - 1] / err[k]);
+      EXPECT_NEAR(order, 2.0, 0.15) << "rho_inf " << rho << ", h halved " << k << " times";
+    }
   }
 }
 
@@ -92,11 +103,18 @@ TEST(Newmark, MomentaAndEnergyDriftShrinkWithTheSquareOfTheStep) {
   EXPECT_LT(dP[1], std::max(dP[0], 1e-12) * 1.01); // no growth with a shorter step
 }
 
-TEST(Newmark, KeepsTheEnergyOfALinearSystemWithModesFarAboveTheStep) {
-  // Station held in inertial space (every rigid speed locked), fixed flexible appendages, no
-  // damping: M constant, K diagonal, so the trapezoidal rule conserves the energy exactly
-  // (Newmark beta = 1/4, gamma = 1/2) whatever h omega; the step here leaves the top system
-  // mode at h omega > 5.
+namespace {
+
+/// Station held in inertial space (every rigid speed locked), fixed flexible appendages, no
+/// damping: M constant, K diagonal, a linear undamped system. Its elastic block's modes (K, M)
+/// dense are the independent reference.
+struct HeldStation {
+  std::unique_ptr<solve::CoupledSystem> sys;
+  Eigen::Index nq = 0, nu = 0, ne = 0;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes;
+};
+
+HeldStation heldStation() {
   const auto core = test::beamComponent("core", test::beamSpec(false, 2.0, 60.0, 20.0, 1.5), 12);
   const auto wing = test::beamComponent("wing", test::beamSpec(true, 1.0, 6.0, 8.0, 1.5), 4);
   synth::StationModel st;
@@ -109,18 +127,45 @@ TEST(Newmark, KeepsTheEnergyOfALinearSystemWithModesFarAboveTheStep) {
   std::vector<solve::AppendageInput> in{
       {{"right", wing, {0, 1, 2, 3}, 11, {}, toY}, {}, std::nullopt, {}},
       {{"left", wing, {0, 1, 2, 3}, 1, {}, toY.transpose()}, {}, std::nullopt, {}}};
-  solve::CoupledSystem sys(st, in, {}, {});
+  HeldStation h;
+  h.sys = std::make_unique<solve::CoupledSystem>(st, in, std::vector<solve::StationForce>{},
+                                                 std::vector<std::vector<solve::ForceHistory>>{});
+  h.nq = h.sys->nq();
+  h.nu = h.sys->nu();
+  h.ne = h.nu - 6;
+  const Eigen::MatrixXd M = h.sys->massMatrix(h.sys->restState()).bottomRightCorner(h.ne, h.ne);
+  const Eigen::MatrixXd K = h.sys->speedStiffness().tail(h.ne).asDiagonal();
+  h.modes.compute(K, M);
+  return h;
+}
+
+/// Spectral radius of generalized-alpha on x'' = -w^2 x at h w = W, from its amplification
+/// matrix: (x, v, a)_n+1 = A (x, v, a)_n from the three relations of NewmarkIntegrator.hpp,
+/// written out here for one degree of freedom.
+Eigen::Matrix3d amplification(double W, double rho) {
+  const double am = (2 * rho - 1) / (rho + 1), af = rho / (rho + 1), g = 0.5 + af - am,
+               b = 0.25 * (g + 0.5) * (g + 0.5);
+  // Unknowns (x1, v1, a1) with h = 1 and w = W (the method is invariant under that scaling).
+  Eigen::Matrix3d L, R;
+  L << 1, 0, -b, 0, 1, -g, (1 - af) * W * W, 0, 1 - am;
+  R << 1, 1, 0.5 - b, 0, 1, 1 - g, -af * W * W, 0, -am;
+  return L.inverse() * R;
+}
+
+} // namespace
+
+TEST(Newmark, KeepsTheEnergyOfALinearSystemWithModesFarAboveTheStep) {
+  // The trapezoidal rule conserves the energy of a linear undamped system exactly (Newmark
+  // beta = 1/4, gamma = 1/2) whatever h omega; the step here leaves the top system mode at
+  // h omega > 5.
+  HeldStation held = heldStation();
+  solve::CoupledSystem& sys = *held.sys;
   Eigen::VectorXd y = sys.restState();
-  const Eigen::Index nq = sys.nq(), nu = sys.nu(), ne = nu - 6;
-  for (Eigen::Index i = 6; i < nu; ++i) {
+  for (Eigen::Index i = 6; i < held.nu; ++i) {
     y[i + 1] = 0.01 * std::cos(static_cast<double>(i));
-    y[nq + i] = 0.05 * std::sin(static_cast<double>(i));
+    y[held.nq + i] = 0.05 * std::sin(static_cast<double>(i));
   }
-  // Independent: the system frequencies of the elastic block, (K, M) dense.
-  const Eigen::MatrixXd M = sys.massMatrix(y).bottomRightCorner(ne, ne);
-  const Eigen::MatrixXd K = sys.speedStiffness().tail(ne).asDiagonal();
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
-  const double wMax = std::sqrt(eig.eigenvalues().maxCoeff());
+  const double wMax = std::sqrt(held.modes.eigenvalues().maxCoeff());
   const double h = 5.5 / wMax;
 
   const double E0 = sys.energy(y);
@@ -132,19 +177,66 @@ TEST(Newmark, KeepsTheEnergyOfALinearSystemWithModesFarAboveTheStep) {
   std::printf("h omega_max = 5.5, 400 steps: |dE|/E = %.2e\n", drift);
   EXPECT_LT(drift, 1e-10);
   EXPECT_GT((r.states.back() - y).norm(), 0.01); // it moved
-  for (const Eigen::VectorXd& yk : r.states) EXPECT_EQ(yk.segment(nq, 6).norm(), 0.0);
+  for (const Eigen::VectorXd& yk : r.states) EXPECT_EQ(yk.segment(held.nq, 6).norm(), 0.0);
+}
+
+TEST(Newmark, GeneralizedAlphaDampsAnUnresolvedModeAtItsSpectralRadius) {
+  // The top system mode alone (h omega = 5.5 and 200), released from a deflection: each modal
+  // coordinate of the linear system follows the one-degree-of-freedom recurrence, so its energy
+  // after n steps is that of A^n (x0, 0, -w^2 x0) (amplification(), an independent form of the
+  // method). Energy falls by about rho(A)^2 per step, and with rho_inf = 1 not at all; the lowest
+  // mode (h omega = 0.06) keeps its energy to O((h omega)^3) per step.
+  HeldStation held = heldStation();
+  solve::CoupledSystem& sys = *held.sys;
+  const Eigen::Index top = held.ne - 1;
+  for (Eigen::Index mode : {top, Eigen::Index{0}})
+    for (double Wt : {5.5, 200.0}) {
+      if (mode == 0 && Wt > 10) continue;
+      const double w = std::sqrt(held.modes.eigenvalues()(mode));
+      const double h = (mode == top ? Wt : 0.06) / w;
+      Eigen::VectorXd y = sys.restState();
+      y.segment(7, held.ne) = 0.01 * held.modes.eigenvectors().col(mode);
+      const double E0 = sys.energy(y);
+      for (double rho : {1.0, 0.8, 0.3, 0.0}) {
+        const int n = 20;
+        const solve::SimulationResult r = solve::simulate(sys, y, newmark(n * h, h, n * h, rho));
+        ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+        const double W = w * h;
+        const Eigen::Matrix3d A = amplification(W, rho);
+        Eigen::Vector3d x(1.0, 0.0, -W * W); // x0 = 1, at rest, a0 = u'0 (time in units of h)
+        for (int k = 0; k < n; ++k) x = A * x;
+        const double expected = (x[1] * x[1] + W * W * x[0] * x[0]) / (W * W); // E / E0
+        const double got = sys.energy(r.states.back()) / E0;
+        const double radius = A.eigenvalues().cwiseAbs().maxCoeff();
+        std::printf("mode %ld, h omega %.2f, rho_inf %.1f: spectral radius %.4f, energy after %d "
+                    "steps %.6e (one-DOF recurrence %.6e)\n",
+                    static_cast<long>(mode), w * h, rho, radius, n, got, expected);
+        EXPECT_NEAR(got, expected, 1e-8 + 1e-6 * expected);
+        if (mode == top && W > 100) {
+          EXPECT_NEAR(radius, rho, 0.03); // -> rho_inf as h omega -> infinity
+        }
+        if (rho == 1.0) {
+          EXPECT_NEAR(got, 1.0, 1e-9);
+        }
+        if (mode == 0) { // measured 1e-5 (rho_inf 0.8) to 1e-3 (0) over the 20 steps
+          EXPECT_NEAR(got, 1.0, 2e-3);
+        }
+      }
+    }
 }
 
 TEST(Newmark, StepsWithoutHeapAllocation) {
   test::FloatingStation fs = test::floatingStation(false);
-  solve::NewmarkIntegrator nm(*fs.system, 1e-8, 1e-10);
-  ASSERT_EQ(nm.start(0.0, fs.y0), solve::EvaluationStatus::Ok);
-  for (int k = 0; k < 3; ++k) ASSERT_EQ(nm.step(0.01), solve::StepStatus::Ok);
-  const long before = test::allocationCount();
-  for (int k = 0; k < 20; ++k) // alternating steps: the iteration matrix is rebuilt each time
-    ASSERT_EQ(nm.step(k % 2 ? 0.01 : 0.011), solve::StepStatus::Ok);
-  EXPECT_EQ(test::allocationCount() - before, 0);
-  EXPECT_GE(nm.statistics().matrixUpdates, 20);
+  for (double rho : {1.0, 0.6}) {
+    solve::NewmarkIntegrator nm(*fs.system, 1e-8, 1e-10, 0, rho);
+    ASSERT_EQ(nm.start(0.0, fs.y0), solve::EvaluationStatus::Ok);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(nm.step(0.01), solve::StepStatus::Ok);
+    const long before = test::allocationCount();
+    for (int k = 0; k < 20; ++k) // alternating steps: the iteration matrix is rebuilt each time
+      ASSERT_EQ(nm.step(k % 2 ? 0.01 : 0.011), solve::StepStatus::Ok);
+    EXPECT_EQ(test::allocationCount() - before, 0) << "rho_inf " << rho;
+    EXPECT_GE(nm.statistics().matrixUpdates, 20);
+  }
 }
 
 TEST(Newmark, FillsEachPrintIntervalWithWholeSteps) {
@@ -188,14 +280,22 @@ TEST(Newmark, RejectsABadStep) {
   ASSERT_EQ(nm.start(0.0, fs.y0), solve::EvaluationStatus::Ok);
   EXPECT_THROW(nm.step(0.0), std::invalid_argument);
   EXPECT_THROW(solve::NewmarkIntegrator(*fs.system, 0.0, 1e-10), std::invalid_argument);
+  for (double rho : {-0.1, 1.5, std::nan("")}) {
+    EXPECT_THROW(solve::NewmarkIntegrator(*fs.system, 1e-8, 1e-10, 0, rho), std::invalid_argument);
+    solve::SimulationOptions o = newmark(1.0, 0.01, 0.1);
+    o.integrator = solve::IntegratorKind::GeneralizedAlpha;
+    o.rhoInfinity = rho;
+    EXPECT_THROW(solve::simulate(*fs.system, fs.y0, o), std::invalid_argument);
+  }
 }
 
 TEST(Newmark, StepLoadsAreIntegratedExactly) {
   // A rigid body pushed by a force switched on and off: between steps of 0.05 s (0.3337, 0.71 s:
   // the print intervals are cut at the jumps), and at print times that 0.1 k misses by round-off
   // (0.3, 0.7). Each jump is taken on a step end with the force's left and right values, so the
-  // trapezoidal rule integrates the piecewise-constant acceleration exactly. Reference: closed
-  // form, x = a/2 (t - t_on)^2 - a/2 (t - t_off)^2 (for t past each).
+  // trapezoidal rule integrates the piecewise-constant acceleration exactly, and so does
+  // generalized-alpha (a = u' between jumps, and a jumps with u'). Reference: closed form,
+  // x = a/2 (t - t_on)^2 - a/2 (t - t_off)^2 (for t past each).
   synth::StationModel st;
   st.rigid.mass = 2.0;
   st.rigid.inertia = Eigen::Vector3d(1.0, 2.0, 3.0).asDiagonal();
@@ -203,26 +303,28 @@ TEST(Newmark, StepLoadsAreIntegratedExactly) {
     double on, off;
     long steps; // 20 steps of 0.05, and one more in each interval cut by a jump
   };
-  for (const Case c : {Case{0.3337, 0.71, 22}, Case{0.3, 0.7, 20}}) {
-    solve::StationForce f;
-    f.force = Eigen::Vector3d(3.0, 0.0, 0.0);
-    f.history = solve::ForceHistory::parse("step:1@" + std::to_string(c.on) + " + step:-1@" +
-                                           std::to_string(c.off));
-    solve::CoupledSystem sys(st, {}, {f}, {});
-    EXPECT_EQ(sys.forceJumps(), (std::vector<double>{c.on, c.off}));
-    const solve::SimulationResult r =
-        solve::simulate(sys, sys.restState(), newmark(1.0, 0.05, 0.1));
-    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
-    const double a = 1.5;
-    double worst = 0;
-    for (std::size_t k = 0; k < r.time.size(); ++k) {
-      const double t = r.time[k], ton = std::max(t - c.on, 0.0), toff = std::max(t - c.off, 0.0);
-      const double x = 0.5 * a * (ton * ton - toff * toff), v = a * (ton - toff);
-      worst = std::max({worst, std::abs(r.states[k][0] - x), std::abs(r.states[k][sys.nq()] - v)});
+  for (const double rho : {1.0, 0.6, 0.0})
+    for (const Case c : {Case{0.3337, 0.71, 22}, Case{0.3, 0.7, 20}}) {
+      solve::StationForce f;
+      f.force = Eigen::Vector3d(3.0, 0.0, 0.0);
+      f.history = solve::ForceHistory::parse("step:1@" + std::to_string(c.on) + " + step:-1@" +
+                                             std::to_string(c.off));
+      solve::CoupledSystem sys(st, {}, {f}, {});
+      EXPECT_EQ(sys.forceJumps(), (std::vector<double>{c.on, c.off}));
+      const solve::SimulationResult r =
+          solve::simulate(sys, sys.restState(), newmark(1.0, 0.05, 0.1, rho));
+      ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+      const double a = 1.5;
+      double worst = 0;
+      for (std::size_t k = 0; k < r.time.size(); ++k) {
+        const double t = r.time[k], ton = std::max(t - c.on, 0.0), toff = std::max(t - c.off, 0.0);
+        const double x = 0.5 * a * (ton * ton - toff * toff), v = a * (ton - toff);
+        worst =
+            std::max({worst, std::abs(r.states[k][0] - x), std::abs(r.states[k][sys.nq()] - v)});
+      }
+      EXPECT_LT(worst, 1e-12) << "on " << c.on << ", rho_inf " << rho;
+      EXPECT_EQ(r.steps, c.steps) << "on " << c.on;
     }
-    EXPECT_LT(worst, 1e-12) << "on " << c.on;
-    EXPECT_EQ(r.steps, c.steps) << "on " << c.on;
-  }
 }
 
 TEST(Newmark, FrozenMassForSomeStepsIsTheReportsApproximation) {

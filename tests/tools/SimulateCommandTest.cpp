@@ -1,6 +1,7 @@
 // flexdyn simulate end to end on the shipped Table 3 scenario (CSV export checked against the
 // report's time-zero values and the eq. 37 identity), the summary listing, and the error
 // contract: one-line file:line:column message naming the key, non-zero exit, nothing written.
+#include "synth/detail/Hdf5.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+namespace h5 = flexdyn::synth::detail;
 
 namespace {
 
@@ -57,6 +59,30 @@ protected:
       text.replace(text.find(from), from.size(), to);
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
+  }
+
+  /// The Table 3 scenario by CVODE Adams and by `integrator` (with `extra` [simulation] lines) at
+  /// steps of 0.1 and 0.05 ms: max |dF| / peak of the modal-displacement interface force.
+  std::vector<double> fixedStepErrors(const std::string& integrator, const std::string& extra) {
+    Result r = runFlexdyn("simulate t3.toml --out t3_adams.h5 -q", dir_);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::string path = "/loads/beam/modal_displacement/force";
+    const std::vector<double> ref =
+        flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / "t3_adams.h5"), path, 1);
+    std::vector<double> err;
+    for (const char* h : {"0.0001", "0.00005"}) {
+      const std::string name = "t3_" + integrator + "_" + h;
+      variant(name + ".toml", "integrator = \"adams\"",
+              "integrator = \"" + integrator + "\"\n" + extra + "step = " + h);
+      r = runFlexdyn("simulate " + name + ".toml --out " + name + ".h5", dir_);
+      EXPECT_EQ(r.status, 0) << r.err;
+      EXPECT_NE(r.err.find("(" + integrator + ")"), std::string::npos) << r.err;
+      const std::vector<double> v =
+          flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / (name + ".h5")), path, 1);
+      EXPECT_EQ(v.size(), ref.size());
+      err.push_back(flexdyn::test::maxDifference(v, ref) / flexdyn::test::peak(ref));
+    }
+    return err;
   }
 
   void expectFailure(const std::string& scenario, const std::string& pattern) {
@@ -116,29 +142,35 @@ TEST_F(SimulateCommand, NewmarkRunFollowsTheAdamsRun) {
   // the fixed-step trapezoidal rule. The undamped beam rings in all five modes (to 170 Hz) for
   // the 2 s; the rule's phase error t omega^3 h^2 / 12 is small, and second order, only for
   // h << 1e-4 s (at 0.5 ms the 170 Hz mode is out of phase by the end: 12 % of the peak).
-  Result r = runFlexdyn("simulate t3.toml --out t3_adams.h5 -q", dir_);
-  ASSERT_EQ(r.status, 0) << r.err;
-  const flexdyn::solve::ResultsReader adams(dir_ / "t3_adams.h5");
-  const std::string path = "/loads/beam/modal_displacement/force";
-  const std::vector<double> ref = flexdyn::test::column(adams, path, 1);
-  const double peak = flexdyn::test::peak(ref);
-  std::vector<double> err;
-  for (const char* h : {"0.0001", "0.00005"}) {
-    const std::string name = std::string("t3_newmark_") + h;
-    variant(name + ".toml", "integrator = \"adams\"",
-            std::string("integrator = \"newmark\"\nstep = ") + h);
-    r = runFlexdyn("simulate " + name + ".toml --out " + name + ".h5", dir_);
-    ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.err.find("(newmark)"), std::string::npos) << r.err;
-    const std::vector<double> v =
-        flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / (name + ".h5")), path, 1);
-    ASSERT_EQ(v.size(), ref.size());
-    err.push_back(flexdyn::test::maxDifference(v, ref) / peak);
-  }
+  const std::vector<double> err = fixedStepErrors("newmark", "");
   std::printf("Newmark against Adams, max |dF| / peak: %.2e (h = 0.1 ms), %.2e (h = 0.05 ms)\n",
               err[0], err[1]);
   EXPECT_LT(err[1], 0.01);
   EXPECT_NEAR(err[0] / err[1], 4.0, 0.6);
+}
+
+TEST_F(SimulateCommand, GeneralizedAlphaRunConvergesToTheAdamsRunAndRecordsRhoInfinity) {
+  // integrator = "generalized-alpha" end to end on the same scenario: second order against
+  // CVODE Adams, rho_infinity recorded with the results, and rho_infinity = 1 the trapezoidal
+  // rule of integrator = "newmark" to the last bit.
+  const std::vector<double> err = fixedStepErrors("generalized-alpha", "rho_infinity = 0.9\n");
+  std::printf("generalized-alpha (rho_inf 0.9) against Adams, max |dF| / peak: %.2e (h = 0.1 ms), "
+              "%.2e (h = 0.05 ms)\n",
+              err[0], err[1]);
+  EXPECT_LT(err[1], 0.02);
+  EXPECT_NEAR(err[0] / err[1], 4.0, 0.6);
+  const std::string last = (dir_ / "t3_generalized-alpha_0.00005.h5").string();
+  EXPECT_EQ(h5::readStringAttribute(h5::openReadOnly(last), "integrator"), "generalized-alpha");
+  EXPECT_EQ(h5::readDoubleAttribute(h5::openReadOnly(last), "rho_infinity"), 0.9);
+
+  variant("t3_alpha_1.toml", "integrator = \"adams\"",
+          "integrator = \"generalized-alpha\"\nrho_infinity = 1.0\nstep = 0.0001");
+  variant("t3_newmark.toml", "integrator = \"adams\"", "integrator = \"newmark\"\nstep = 0.0001");
+  ASSERT_EQ(runFlexdyn("simulate t3_alpha_1.toml --out a1.h5 -q", dir_).status, 0);
+  ASSERT_EQ(runFlexdyn("simulate t3_newmark.toml --out nm.h5 -q", dir_).status, 0);
+  const std::string path = "/loads/beam/modal_displacement/force";
+  EXPECT_EQ(flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / "a1.h5"), path, 1),
+            flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / "nm.h5"), path, 1));
 }
 
 TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
@@ -164,6 +196,18 @@ TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
       ".*newmark.toml:[0-9]+:[0-9]+: simulation\\.integrator: \"newmark\" needs step");
   expectFailure(variant("step.toml", "rtol = 1e-10", "rtol = 1e-10\nstep = 0.01").string(),
                 ".*step.toml:[0-9]+:[0-9]+: simulation\\.step: the fixed step of integrator");
+  expectFailure(
+      variant("alpha.toml", "integrator = \"adams\"", "integrator = \"generalized-alpha\"")
+          .string(),
+      ".*alpha.toml:[0-9]+:[0-9]+: simulation\\.integrator: \"generalized-alpha\" "
+      "needs step");
+  expectFailure(
+      variant("rho.toml", "rtol = 1e-10", "rtol = 1e-10\nrho_infinity = 0.5").string(),
+      ".*rho.toml:[0-9]+:[0-9]+: simulation\\.rho_infinity: the numerical damping of integrator");
+  expectFailure(variant("rho2.toml", "integrator = \"adams\"",
+                        "integrator = \"generalized-alpha\"\nstep = 0.001\nrho_infinity = 1.5")
+                    .string(),
+                ".*rho2.toml:[0-9]+:[0-9]+: simulation\\.rho_infinity: must be in \\[0, 1\\]");
   expectFailure(
       variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
       ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
