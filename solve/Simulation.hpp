@@ -5,8 +5,8 @@
 // control by relative and absolute tolerances, an optional maximum step, output at a fixed print
 // interval from CVODE's dense output (CV_NORMAL, stop time at the end). Or fixed-step Newmark or
 // generalized-alpha (solve/NewmarkIntegrator.hpp, the report's fixed interval): the step is the
-// given one shortened
-// so that a whole number of steps fills each print interval; rtol/atol set its Newton test.
+// given one shortened so that a whole number of steps fills each print interval; rtol/atol set
+// its Newton test.
 // Numerical failures come back as a status with the time and a message; no result ever holds
 // non-finite values.
 
