@@ -738,8 +738,7 @@ Eigen::VectorXd CoupledSystem::speedDamping() const {
   return d;
 }
 
-double CoupledSystem::energy(const Eigen::VectorXd& y) {
-  massAt(y.data());
+double CoupledSystem::energyOfMass(const Eigen::VectorXd& y) const {
   double e = 0.5 * uS_.dot(M_ * uS_);
   if (ns_ > 0) e += 0.5 * (Ks_.array() * y.segment(7, ns_).array().square()).sum();
   for (const Part& p : parts_)
@@ -747,17 +746,33 @@ double CoupledSystem::energy(const Eigen::VectorXd& y) {
   return e;
 }
 
-Eigen::Vector3d CoupledSystem::linearMomentum(const Eigen::VectorXd& y) {
-  massAt(y.data());
-  return C0_ * (M_ * uS_).head<3>();
-}
-
-Eigen::Vector3d CoupledSystem::angularMomentum(const Eigen::VectorXd& y, const Eigen::Vector3d& c) {
-  massAt(y.data());
+Eigen::Vector3d CoupledSystem::angularMomentumOfMass(const Eigen::VectorXd& y,
+                                                     const Eigen::Vector3d& c) const {
   const Eigen::VectorXd p = M_ * uS_;
   const Eigen::Vector3d P = C0_ * p.head<3>();
   // Noether: about N's origin R_o x P + C_0 p_w; about c subtract c x P.
   return (y.head<3>() - c).cross(P) + C0_ * p.segment<3>(3);
+}
+
+double CoupledSystem::energy(const Eigen::VectorXd& y) {
+  massAt(y.data());
+  return energyOfMass(y);
+}
+
+Eigen::Vector3d CoupledSystem::linearMomentum(const Eigen::VectorXd& y) {
+  massAt(y.data());
+  return C0_ * (M_.topRows<3>() * uS_);
+}
+
+Eigen::Vector3d CoupledSystem::angularMomentum(const Eigen::VectorXd& y, const Eigen::Vector3d& c) {
+  massAt(y.data());
+  return angularMomentumOfMass(y, c);
+}
+
+CoupledSystem::Invariants CoupledSystem::invariants(const Eigen::VectorXd& y) {
+  const Eigen::Vector3d c = centreOfMass(y);
+  massAt(y.data());
+  return {energyOfMass(y), C0_ * (M_.topRows<3>() * uS_), angularMomentumOfMass(y, c)};
 }
 
 Eigen::Vector3d CoupledSystem::centreOfMass(const Eigen::VectorXd& y) {

@@ -163,6 +163,12 @@ public:
   /// Angular momentum about the point c (N) of every mass point and rotary inertia, with the
   /// lever arms at the undeformed positions (the model's level of approximation).
   Eigen::Vector3d angularMomentum(const Eigen::VectorXd& y, const Eigen::Vector3d& c);
+  /// The three of them at once (one M(q)), angular momentum about the centre of mass.
+  struct Invariants {
+    double energy = 0;
+    Eigen::Vector3d linearMomentum, angularMomentumCm;
+  };
+  Invariants invariants(const Eigen::VectorXd& y);
   /// Total mass and centre of mass (N, undeformed geometry).
   double totalMass() const { return totalMass_; }
   Eigen::Vector3d centreOfMass(const Eigen::VectorXd& y);
@@ -209,6 +215,9 @@ private:
   /// s = dQ w, block by block.
   void applyBlocks(const Eigen::VectorXd& w, Eigen::VectorXd& s) const;
   void addAppendageMass(const Part& p, Eigen::MatrixXd& M) const;
+  /// With M_, uS_ and C0_ at y (massAt): kinetic plus strain energy, angular momentum about c.
+  double energyOfMass(const Eigen::VectorXd& y) const;
+  Eigen::Vector3d angularMomentumOfMass(const Eigen::VectorXd& y, const Eigen::Vector3d& c) const;
   /// Q = T^T Mz T of a hinged part at its current kinematics (w_J coordinates).
   void hingeBlock(Part& p) const;
   /// Sets up the Woodbury form (M_c, E, H, C) at the rest state; false if M(0) is singular.

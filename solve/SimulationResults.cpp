@@ -129,9 +129,8 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
   CoupledSystem& mut = const_cast<CoupledSystem&>(sys); // the invariants re-evaluate M
   Eigen::MatrixXd inv(nt, 7);
   for (Eigen::Index k = 0; k < nt; ++k) {
-    const Eigen::Vector3d P = mut.linearMomentum(y(k)),
-                          H = mut.angularMomentum(y(k), mut.centreOfMass(y(k)));
-    inv.row(k) << mut.energy(y(k)), P.transpose(), H.transpose();
+    const CoupledSystem::Invariants i = mut.invariants(y(k));
+    inv.row(k) << i.energy, i.linearMomentum.transpose(), i.angularMomentumCm.transpose();
   }
   add("/invariants/energy", {"energy"}, F + "*" + L, [&](auto k, auto) { return inv(k, 0); });
   add("/invariants/linear_momentum", xyz, u.mass + "*" + L + "/" + T,

@@ -220,6 +220,23 @@ TEST(CoupledSystem, KineticEnergyIsThePointSum) {
   EXPECT_NEAR(T / ref, 1.0, 1e-9);
 }
 
+TEST(CoupledSystem, InvariantsAtOnceEqualTheSeparateOnes) {
+  // invariants(y) builds M(q) once for all three (what the results file stores); the separate
+  // energy, linearMomentum and angularMomentum about centreOfMass each build it.
+  test::FloatingStation fs = test::floatingStation(false);
+  solve::CoupledSystem& sys = *fs.system;
+  Eigen::VectorXd y = fs.y0;
+  y[sys.hingeOffset(0) + 1] += 0.7; // a turned hinge: M(theta) away from M(0)
+  const solve::CoupledSystem::Invariants inv = sys.invariants(y);
+  const double E = sys.energy(y);
+  const Eigen::Vector3d P = sys.linearMomentum(y);
+  const Eigen::Vector3d H = sys.angularMomentum(y, sys.centreOfMass(y));
+  EXPECT_GT(E, 0.0);
+  EXPECT_NEAR(inv.energy, E, 1e-14 * E);
+  EXPECT_LT((inv.linearMomentum - P).norm(), 1e-14 * P.norm());
+  EXPECT_LT((inv.angularMomentumCm - H).norm(), 1e-14 * H.norm());
+}
+
 TEST(CoupledSystem, EvaluationDoesNotAllocate) {
   // Design rule: M(q) is rebuilt and factorised in storage sized by the constructor.
   const long beforeProbe = test::allocationCount(); // the counter sees an Eigen temporary
