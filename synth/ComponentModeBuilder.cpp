@@ -210,6 +210,9 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   eig::RealModeOptions ro;
   ro.progress = o.progress;
   eig::RealModeSolver solver(a.K, a.M, ro);
+  if (solver.finiteModes() == 0)
+    throw ModeExtractionError("no mass on any of the " + std::to_string(a.dofs.size()) +
+                              " a-set DOFs: give the elements a density (MAT1 RHO) or add CONM2");
   eig::ModeRequest request = requestOf(model, o);
   int requested = request.count;
   if (request.kind == eig::ModeRequest::Kind::Lowest) {

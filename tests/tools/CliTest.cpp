@@ -106,3 +106,19 @@ TEST_F(Cli, MissingDeckFile) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("nope.bdf"), std::string::npos) << r.err;
 }
+
+TEST_F(Cli, ModesOfAMasslessDeckNameTheDeckAndWriteNothing) {
+  // A grounded spring with no mass anywhere: no finite mode exists. The error names the deck
+  // and the fix, and no database is left.
+  const fs::path deck =
+      write("spring.bdf", "$ flexdyn units: length=ft mass=slug time=s force=lbf\n"
+                          "GRID,1,,0.,0.,0.,,23456\nCELAS2,1,400.,1,1,0,0\n");
+  const Result r =
+      runFlexdyn("modes " + deck.string() + " --out db.h5 --component c --nmodes 3", dir_);
+  EXPECT_NE(r.status, 0);
+  EXPECT_TRUE(std::regex_search(
+      r.err, std::regex("^flexdyn: error: .*spring\\.bdf: no mass on any of the 1 a-set DOFs")))
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "db.h5"));
+}

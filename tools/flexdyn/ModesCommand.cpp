@@ -108,7 +108,13 @@ int runModes(const std::vector<std::string>& args) {
   if (!vm.count("out")) return 0;
 
   synth::ModeExtractionReport report;
-  synth::ComponentModes c = synth::extractComponentModes(model, g, a, o, &report);
+  synth::ComponentModes c = [&] {
+    try {
+      return synth::extractComponentModes(model, g, a, o, &report);
+    } catch (const synth::ModeExtractionError& e) { // name the deck
+      throw synth::ModeExtractionError(model.source + ": " + e.what());
+    }
+  }();
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
 
   const std::filesystem::path out = vm["out"].as<std::string>();
