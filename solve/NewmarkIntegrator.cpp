@@ -109,8 +109,9 @@ double NewmarkIntegrator::weightedNorm(const Eigen::VectorXd& du) const {
 StepStatus NewmarkIntegrator::advance(double tEnd, double maxStep, std::optional<double> jump) {
   if (!(maxStep > 0)) throw std::invalid_argument("Newmark: step must be > 0");
   const double from = t_;
-  const auto steps =
-      std::max(1L, static_cast<long>(std::ceil((tEnd - from) / maxStep * (1 - 1e-12))));
+  const double count = std::ceil((tEnd - from) / maxStep * (1 - 1e-12));
+  if (!(count < 1e15)) throw std::invalid_argument("Newmark: step too small for the interval");
+  const auto steps = std::max(1L, static_cast<long>(count));
   const double h = (tEnd - from) / static_cast<double>(steps);
   for (long i = 1; i < steps; ++i)
     if (const StepStatus st = stepTo(from + static_cast<double>(i) * h); st != StepStatus::Ok)

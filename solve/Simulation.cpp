@@ -273,6 +273,10 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
                                 "positive");
   if (fixedStep(o.integrator) && !(o.step > 0 && std::isfinite(o.step)))
     throw std::invalid_argument("the Newmark integrator needs a step > 0");
+  if (fixedStep(o.integrator) && o.duration / o.step > kMaxSteps)
+    throw std::invalid_argument("the fixed step gives more than 10^12 steps");
+  if (o.outputInterval > 0 && o.duration / o.outputInterval > kMaxOutputs)
+    throw std::invalid_argument("the output interval gives more than 10^7 outputs");
   if (o.integrator == IntegratorKind::GeneralizedAlpha &&
       !(o.rhoInfinity >= 0.0 && o.rhoInfinity <= 1.0))
     throw std::invalid_argument("generalized-alpha: rho_infinity must be in [0, 1]");

@@ -28,6 +28,9 @@ std::optional<IntegratorKind> integratorFromString(std::string_view s);
 /// Newmark and generalized-alpha: a fixed step (NewmarkIntegrator); else CVODE.
 bool fixedStep(IntegratorKind k);
 
+/// Bounds that keep a run finite: print intervals and fixed steps per duration.
+constexpr double kMaxOutputs = 1e7, kMaxSteps = 1e12;
+
 struct SimulationOptions {
   double duration = 0;       // end time (from t = 0)
   double outputInterval = 0; // print interval; 0: 100 intervals

@@ -132,6 +132,8 @@ void readSolverSections(TableReader& top, Scenario& s) {
     if (!(m.duration > 0)) t->fail("duration", "must be > 0");
     m.outputInterval = positive(*t, "output_interval", 0.0);
     if (m.outputInterval > m.duration) t->fail("output_interval", "longer than the duration");
+    if (m.outputInterval > 0 && m.duration / m.outputInterval > kMaxOutputs)
+      t->fail("output_interval", "more than 10^7 outputs over the duration: lengthen it");
     if (auto i = t->optionalString("integrator")) {
       if (!integratorFromString(*i))
         t->fail("integrator", "'" + *i +
@@ -148,6 +150,8 @@ void readSolverSections(TableReader& top, Scenario& s) {
         t->fail("integrator", "\"" + m.integrator + "\" needs step (the fixed time step)");
       if (t->has("max_step")) t->fail("max_step", "CVODE's limit: Newmark takes step");
       if (m.step > m.duration) t->fail("step", "longer than the duration");
+      if (m.duration / m.step > kMaxSteps)
+        t->fail("step", "more than 10^12 steps over the duration: lengthen it");
     } else if (t->has("step")) {
       t->fail("step", "the fixed step of integrator = \"newmark\" or \"generalized-alpha\" "
                       "(CVODE chooses its own: max_step)");

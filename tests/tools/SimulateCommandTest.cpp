@@ -202,6 +202,14 @@ TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
       ".*alpha.toml:[0-9]+:[0-9]+: simulation\\.integrator: \"generalized-alpha\" "
       "needs step");
   expectFailure(
+      variant("outputs.toml", "output_interval = 0.01", "output_interval = 1e-9").string(),
+      ".*outputs.toml:[0-9]+:[0-9]+: simulation\\.output_interval: more than 10\\^7 "
+      "outputs");
+  expectFailure(variant("tiny.toml", "integrator = \"adams\"",
+                        "integrator = \"generalized-alpha\"\nstep = 1e-300")
+                    .string(),
+                ".*tiny.toml:[0-9]+:[0-9]+: simulation\\.step: more than 10\\^12 steps");
+  expectFailure(
       variant("rho.toml", "rtol = 1e-10", "rtol = 1e-10\nrho_infinity = 0.5").string(),
       ".*rho.toml:[0-9]+:[0-9]+: simulation\\.rho_infinity: the numerical damping of integrator");
   expectFailure(variant("rho2.toml", "integrator = \"adams\"",

@@ -3,6 +3,7 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
 
 namespace {
 
@@ -39,6 +40,10 @@ int main(int argc, char** argv) {
       std::cerr << "flexdyn " << name << ": error: " << e.message << "\n(see flexdyn " << name
                 << " --help)\n";
       return 2;
+    } catch (const std::bad_alloc&) {
+      std::cerr << "flexdyn: error: out of memory (fewer modes or outputs, or a longer output "
+                   "interval?)\n";
+      return 1;
     } catch (const std::exception& e) {
       std::cerr << "flexdyn: error: " << e.what() << '\n';
       return 1;
