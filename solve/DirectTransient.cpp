@@ -49,6 +49,8 @@ Schedule schedule(const TransientOptions& o) {
     throw TransientInputError("time step dt must be positive (got " + fmt(o.dt) + ")");
   if (!(o.duration > 0.0) || !std::isfinite(o.duration))
     throw TransientInputError("duration must be positive (got " + fmt(o.duration) + ")");
+  if (o.duration / o.dt > 1e12)
+    throw TransientInputError("dt = " + fmt(o.dt) + " gives more than 10^12 steps");
   Schedule s;
   s.steps = static_cast<long>(std::ceil(o.duration / o.dt - 1e-9));
   if (o.outputInterval < 0.0 || !std::isfinite(o.outputInterval))
@@ -60,6 +62,9 @@ Schedule schedule(const TransientOptions& o) {
                                 " is not a whole number of time steps dt = " + fmt(o.dt));
   }
   s.outputs = s.steps / s.stride + 1 + (s.steps % s.stride != 0 ? 1 : 0);
+  if (s.outputs > 10'000'000)
+    throw TransientInputError(std::to_string(s.outputs) +
+                              " outputs (more than 10^7): give a longer output interval");
   return s;
 }
 

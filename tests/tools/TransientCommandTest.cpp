@@ -151,6 +151,13 @@ TEST_F(TransientCli, BadInputGivesOneLineErrorAndNoFile) {
                              " --load 1,1,step:1 --dt 0.01 --duration 1 --method hht --alpha -1 "
                              "--out o.h5"),
                      "alpha");
+  // Runs that could not finish or would not fit: named, before any work.
+  expectOneLineError(
+      flexdyn("transient " + sdof_ + " --load 1,1,step:1 --dt 1e-300 --duration 1 --out o.h5"),
+      "more than 10^12 steps");
+  expectOneLineError(
+      flexdyn("transient " + sdof_ + " --load 1,1,step:1 --dt 1e-8 --duration 1 --out o.h5"),
+      "give a longer output interval");
   fs::remove(dir_ / "bad.bdf");
   expectOneLineError(
       flexdyn("transient missing.bdf --load 1,1,step:1 --dt 0.01 --duration 1 --out o.h5"),
