@@ -123,45 +123,27 @@ TEST_F(TransientCli, Figure14DeckGivesQuarterSpanShear) {
 
 TEST_F(TransientCli, BadInputGivesOneLineErrorAndNoFile) {
   std::ofstream(dir_ / "bad.bdf") << "BEGIN BULK\nGRID,1,,0.,0.,x\nENDDATA\n";
-  expectOneLineError(
-      flexdyn("transient bad.bdf --load 1,1,step:1 --dt 0.01 --duration 1 --out o.h5"),
-      "bad.bdf:2");
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 1,1,ramp:1 --dt 0.01 --duration 1 --out o.h5"),
-      "unknown kind 'ramp'");
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 1,1 --dt 0.01 --duration 1 --out o.h5"),
-      "GRID,COMPONENT,SPEC");
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 7,1,step:1 --dt 0.01 --duration 1 --out o.h5"),
-      "grid 7");
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 1,9,step:1 --dt 0.01 --duration 1 --out o.h5"),
-      "component must be 1..6");
   std::ofstream(dir_ / "table.csv") << "0,0\n1,1\n0.5,2\n";
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 1,1,csv:table.csv --dt 0.01 --duration 1 --out o.h5"),
-      "table.csv:3:");
-  fs::remove(dir_ / "table.csv");
-  expectOneLineError(flexdyn("transient " + sdof_ +
-                             " --load 1,1,step:1 --dt 0.01 --duration 1 --output-interval 0.015 "
-                             "--out o.h5"),
-                     "whole number");
-  expectOneLineError(flexdyn("transient " + sdof_ +
-                             " --load 1,1,step:1 --dt 0.01 --duration 1 --method hht --alpha -1 "
-                             "--out o.h5"),
-                     "alpha");
-  // Runs that could not finish or would not fit: named, before any work.
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 1,1,step:1 --dt 1e-300 --duration 1 --out o.h5"),
-      "more than 10^12 steps");
-  expectOneLineError(
-      flexdyn("transient " + sdof_ + " --load 1,1,step:1 --dt 1e-8 --duration 1 --out o.h5"),
-      "give a longer output interval");
-  fs::remove(dir_ / "bad.bdf");
-  expectOneLineError(
-      flexdyn("transient missing.bdf --load 1,1,step:1 --dt 0.01 --duration 1 --out o.h5"),
-      "missing.bdf");
+  const std::string run = " --dt 0.01 --duration 1 --out o.h5";
+  struct Case {
+    std::string args, fragment;
+  };
+  const Case cases[] = {
+      {"bad.bdf --load 1,1,step:1" + run, "bad.bdf:2"},
+      {sdof_ + " --load 1,1,ramp:1" + run, "unknown kind 'ramp'"},
+      {sdof_ + " --load 1,1" + run, "GRID,COMPONENT,SPEC"},
+      {sdof_ + " --load 7,1,step:1" + run, "grid 7"},
+      {sdof_ + " --load 1,9,step:1" + run, "component must be 1..6"},
+      {sdof_ + " --load 1,1,csv:table.csv" + run, "table.csv:3:"},
+      {sdof_ + " --load 1,1,step:1 --output-interval 0.015" + run, "whole number"},
+      {sdof_ + " --load 1,1,step:1 --method hht --alpha -1" + run, "alpha"},
+      // Runs that could not finish or would not fit: named, before any work.
+      {sdof_ + " --load 1,1,step:1 --dt 1e-300 --duration 1 --out o.h5", "more than 10^12 steps"},
+      {sdof_ + " --load 1,1,step:1 --dt 1e-8 --duration 1 --out o.h5",
+       "give a longer output interval"},
+      {"missing.bdf --load 1,1,step:1" + run, "missing.bdf"},
+  };
+  for (const Case& c : cases) expectOneLineError(flexdyn("transient " + c.args), c.fragment);
   // Usage errors (missing --out) exit non-zero and write nothing.
   const RunResult u = flexdyn("transient " + sdof_ + " --load 1,1,step:1 --dt 0.01 --duration 1");
   EXPECT_NE(u.status, 0);
