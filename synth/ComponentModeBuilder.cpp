@@ -215,6 +215,9 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
                               " a-set DOFs: give the elements a density (MAT1 RHO) or add CONM2");
   eig::ModeRequest request = requestOf(model, o);
   int requested = request.count;
+  if (request.kind == eig::ModeRequest::Kind::Lowest && requested < 1)
+    throw ModeExtractionError("the number of modes asked for must be at least 1 (got " +
+                              std::to_string(requested) + ")");
   if (request.kind == eig::ModeRequest::Kind::Lowest) {
     // As many as rank(M) or more: every finite mode (as EIGRL ND beyond the a-set).
     const int finite = static_cast<int>(solver.finiteModes());

@@ -149,6 +149,10 @@ TEST(ComponentModeBuilder, NmodesBeyondTheMassRankGivesEveryFiniteMode) {
     EXPECT_EQ(c.rigidBodyModes, 3);
     expectEigenProperties(model, c);
   }
+  synth::ModeExtractionOptions none;
+  none.component = "lumped";
+  none.nmodes = 0;
+  EXPECT_THROW(synth::extractComponentModes(model, none), synth::ModeExtractionError);
 }
 
 TEST(ComponentModeBuilder, FreeFreeFrameSixRigidModes) {

@@ -122,3 +122,18 @@ TEST_F(Cli, ModesOfAMasslessDeckNameTheDeckAndWriteNothing) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "db.h5"));
 }
+
+TEST_F(Cli, ModesOptionsOutOfRangeAreUsageErrors) {
+  // Checked before the deck is read: exit 2, the option named, nothing written.
+  const fs::path deck =
+      write("beam.bdf", "$ flexdyn units: length=m mass=kg time=s force=N\n" + kGood);
+  for (const char* bad : {"--nmodes 0", "--nmodes -3", "--fmax -1", "--fmax nan", "--damping nan",
+                          "--damping -0.1"}) {
+    const Result r =
+        runFlexdyn("modes " + deck.string() + " --out db.h5 --component c " + bad, dir_);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find("error: " + option), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "db.h5")) << bad;
+  }
+}

@@ -9,6 +9,7 @@
 #include "synth/ComponentModeBuilder.hpp"
 #include "synth/ModalDatabase.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -81,6 +82,12 @@ int runModes(const std::vector<std::string>& args) {
   if (vm.count("out") && !vm.count("component")) throw UsageError{"--out needs --component"};
   if (!vm.count("out") && !vm.count("export-matrices"))
     throw UsageError{"nothing to do: give --out DB.h5 --component NAME and/or --export-matrices"};
+  if (vm.count("nmodes") && vm["nmodes"].as<int>() < 1)
+    throw UsageError{"--nmodes must be at least 1"};
+  if (vm.count("fmax") && !(vm["fmax"].as<double>() > 0 && std::isfinite(vm["fmax"].as<double>())))
+    throw UsageError{"--fmax must be a positive frequency [Hz]"};
+  if (const double g = vm["damping"].as<double>(); !(g >= 0 && std::isfinite(g)))
+    throw UsageError{"--damping must be a finite g >= 0"};
 
   const fem::Model model = fem::readDeck(vm["deck"].as<std::string>());
   const bool quiet = vm.count("quiet") > 0;
