@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 namespace flexdyn::solve {
@@ -226,6 +227,19 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   lowRank_ = setUpLowRank();
 }
 
+std::string CoupledSystem::speedName(Eigen::Index i) const {
+  if (i < 6) return "station " + stationName_ + " " + synth::rigidDofName(static_cast<int>(i));
+  if (i < 6 + ns_)
+    return "station " + stationName_ + " mode " +
+           std::to_string(stationModes_[static_cast<std::size_t>(i - 6)]);
+  for (const Part& p : parts_) {
+    if (i >= p.hU && i < p.hU + p.nh) return p.name + " hinge " + std::to_string(i - p.hU + 1);
+    if (i >= p.mU && i < p.mU + p.n)
+      return p.name + " mode " + std::to_string(p.modes[static_cast<std::size_t>(i - p.mU)]);
+  }
+  return "speed " + std::to_string(i);
+}
+
 bool CoupledSystem::setUpLowRank() {
   nw_ = 0;
   for (Part& p : parts_) {
@@ -241,6 +255,20 @@ bool CoupledSystem::setUpLowRank() {
   McFull_ = M_;
   McInv_ = llt_->solve(Eigen::MatrixXd::Identity(nu_, nu_));
   McInv_ = 0.5 * (McInv_ + McInv_.transpose()).eval();
+  // The mass a speed keeps when every other one moves freely, 1 / (M^-1)_ii, against M_ii: a
+  // coordinate with none (a massless centre's rotation once the appendages' modes are complete)
+  // is an infinite frequency, which no integrator follows.
+  for (Eigen::Index i = 0; i < nu_; ++i) {
+    if (i < 6 && locked_[static_cast<std::size_t>(i)]) continue;
+    const double kept = 1.0 / (McInv_(i, i) * M_(i, i));
+    if (!(kept > 1e-9)) {
+      char ratio[32];
+      std::snprintf(ratio, sizeof ratio, "%.1e", kept);
+      throw CoupledSystemError(speedName(i) + " has almost no mass of its own (" + ratio +
+                               " of M_ii once the others move): an infinite frequency; lock it, "
+                               "give the station inertia, or keep fewer modes");
+    }
+  }
   factored_ = false;
   Efull_ = Eigen::MatrixXd::Zero(nw_, nu_);
   for (Part& p : parts_) {

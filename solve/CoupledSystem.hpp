@@ -222,6 +222,8 @@ private:
   void hingeBlock(Part& p) const;
   /// Sets up the Woodbury form (M_c, E, H, C) at the rest state; false if M(0) is singular.
   bool setUpLowRank();
+  /// "station core rz", "array_1 hinge 2", "array_1 mode 3": speed i for messages.
+  std::string speedName(Eigen::Index i) const;
   /// dQ(theta) (unless frozen), and the factor of the capacitance I + dQ C when it has none or
   /// the factor has gone stale.
   EvaluationStatus prepareLowRank(const double* y, bool allowFrozen);

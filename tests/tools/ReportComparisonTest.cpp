@@ -246,6 +246,65 @@ TEST_F(ReportComparison, Figure14ExactModalReferenceIsTheLimitOfTheDirectTransie
   EXPECT_LT(error[1], 3e-4 * p);
 }
 
+TEST_F(ReportComparison, Figure14MoreCantileverModesConvergeToTheExactMesh) {
+  // The synthesis with N cantilever modes per side against the 40-element mesh exact in time
+  // (ModalStepResponse): N = 8 meets RMS < 10 % (measured 9.0 %), N = 12 the peak within 5 %
+  // too (-1.9 %, RMS 8.4 %), and all 20 (every finite mode of the lumped half) is the mesh
+  // itself, to the integration tolerance (2.4e-5 of the peak). With all 20 the massless centre's
+  // rotation keeps no mass of its own (the modes carry all of it): the scenario is refused, naming
+  // rz, unless rz is locked, as the symmetric load allows. (An independent NumPy synthesis of the
+  // same halves gives these numbers too; docs/validation.md.)
+  ASSERT_EQ(runFlexdyn("modes " + std::string(FLEXDYN_SOURCE_DIR) +
+                           "/data/decks/fig14_cantilever_half.bdf --out half20.h5 --component "
+                           "half --nmodes 20 --interface 1 -q",
+                       dir_)
+                .status,
+            0);
+  const auto beam = freeBeamQuarterSpanShear(dir_ / "free_beam_40_lumped.bdf");
+  const std::string base = slurp(dir_ / "fig14.toml");
+  auto scenario = [&](int n, bool lockRz) {
+    std::string t = base, list;
+    for (int k = 1; k <= n; ++k) list += (k > 1 ? ", " : "") + std::to_string(k);
+    for (std::size_t at; (at = t.find("modes = [1, 2, 3, 4, 5]")) != std::string::npos;)
+      t.replace(at, 23, "modes = [" + list + "]");
+    const std::string db = "database = \"fig14_cantilever_half.h5\"";
+    for (std::size_t at; (at = t.find(db)) != std::string::npos;)
+      t.replace(at, db.size(), "database = \"half20.h5\"");
+    if (lockRz) t.replace(t.find("planar = \"xy\""), 14, "rigid_dofs = [\"tx\", \"ty\"]");
+    const std::string name = "fig14_" + std::to_string(n) + (lockRz ? "_locked" : "");
+    std::ofstream(dir_ / (name + ".toml")) << t;
+    return name;
+  };
+  const Result refused = runFlexdyn("simulate " + scenario(20, false) + ".toml --out x.h5", dir_);
+  EXPECT_NE(refused.status, 0);
+  EXPECT_NE(refused.err.find("rz has almost no mass of its own"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.h5"));
+
+  const double window = 2.0 / 3.1755;
+  for (const int n : {8, 12, 20}) {
+    const std::string name = scenario(n, n == 20);
+    const Result r = runFlexdyn("simulate " + name + ".toml --out " + name + ".h5 -q", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const ResultsReader sim(dir_ / (name + ".h5"));
+    const std::vector<double> vs = column(sim, "/loads/left/sections/quarter_span/force", 1);
+    const std::size_t m = static_cast<std::size_t>(
+        std::upper_bound(sim.time().begin(), sim.time().end(), window) - sim.time().begin());
+    std::vector<double> ve(m);
+    for (std::size_t k = 0; k < m; ++k) ve[k] = beam.exact(sim.time()[k]);
+    const double pe = peak(ve, m), rms = rmsDifference(vs, ve, m) / pe;
+    std::printf("Figure 14, %d cantilever modes per side, against the exact mesh: peak %+.2f %%, "
+                "RMS %.2f %%, max difference %.2e of the peak\n",
+                n, 100.0 * (peak(vs, m) / pe - 1.0), 100.0 * rms, maxDifference(vs, ve, m) / pe);
+    EXPECT_LT(rms, 0.10) << n;
+    if (n >= 12) {
+      EXPECT_NEAR(peak(vs, m) / pe, 1.0, 0.05) << n;
+    }
+    if (n == 20) {
+      EXPECT_LT(maxDifference(vs, ve, m), 1e-4 * pe); // Adams rtol 1e-9: measured 2.4e-5
+    }
+  }
+}
+
 TEST_F(ReportComparison, Figure13OneCantileverModeAgainstOneFreeFreeMode) {
   // The report's Figure 13: the synthesis with one cantilever mode per side (eq. 32) against the
   // free beam's first free-free mode alone (eq. 33), both load methods. Here eq. 33 is taken on
