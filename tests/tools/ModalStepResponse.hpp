@@ -28,11 +28,11 @@ public:
     std::vector<Eigen::Index> m, z; // DOFs with mass, massless DOFs
     for (Eigen::Index i = 0; i < M.rows(); ++i)
       (M.row(i).cwiseAbs().maxCoeff() > 0.0 ? m : z).push_back(i);
-    const Eigen::MatrixXd Kmm = K(m, m), Kmz = K(m, z), Kzz = K(z, z);
+    const Eigen::MatrixXd Kmm = K(m, m), Kmz = K(m, z), Kzz = K(z, z), Mmm = M(m, m);
     const Eigen::LDLT<Eigen::MatrixXd> Kzz_f(Kzz);
     Eigen::MatrixXd Kc = Kmm - Kmz * Kzz_f.solve(Kmz.transpose()); // exact for massless DOFs
     Kc = 0.5 * (Kc + Kc.transpose());
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kc, M(m, m));
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kc, Mmm);
     if (es.info() != Eigen::Success)
       throw std::runtime_error(deck + ": dense eigen-solution failed");
     const Eigen::MatrixXd& phi = es.eigenvectors(); // M_mm-normalised
@@ -44,11 +44,12 @@ public:
     const double lmax = es.eigenvalues().maxCoeff();
     omega_.resize(phi.cols());
     c_.resize(phi.cols());
+    const Eigen::VectorXd sM = Mmm * s; // M symmetric: s^T M phi = (M s)^T phi
     for (Eigen::Index k = 0; k < phi.cols(); ++k) {
       const double l = es.eigenvalues()(k);
       rigid_ += l < 1e-10 * lmax ? 1 : 0;
       omega_(k) = l < 1e-10 * lmax ? 0.0 : std::sqrt(l);
-      c_(k) = (s.dot(M(m, m) * phi.col(k))) * phi.col(k).dot(f);
+      c_(k) = sM.dot(phi.col(k)) * phi.col(k).dot(f);
     }
   }
 
