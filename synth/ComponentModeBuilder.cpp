@@ -69,9 +69,9 @@ double oneNorm(const SparseMatrix& A) {
 }
 
 /// Columns of an M-orthonormal basis of the zero-strain-energy rigid motions that the
-/// constraints allow, over the a-set.
+/// constraints allow, over the a-set. `grounded`: how many of those motions springs hold.
 MatrixXd rigidBasis(const fem::Model& model, const fem::StructuralMatrices& g,
-                    const fem::ConstrainedSystem& a, double* residual) {
+                    const fem::ConstrainedSystem& a, double* residual, Index* grounded) {
   const MatrixXd D = fem::rigidBodyModes(model, g.dofs, fem::Vec3::Zero());
   MatrixXd Da(static_cast<Index>(a.dofs.size()), 6);
   for (size_t i = 0; i < a.dofs.size(); ++i)
@@ -100,6 +100,7 @@ MatrixXd rigidBasis(const fem::Model& model, const fem::StructuralMatrices& g,
     }
   }
   if (residual) *residual = worst;
+  if (grounded) *grounded = V.cols() - static_cast<Index>(keep.size());
   MatrixXd basis(V.rows(), static_cast<Index>(keep.size()));
   for (size_t k = 0; k < keep.size(); ++k) basis.col(static_cast<Index>(k)) = V.col(keep[k]);
   return basis;
@@ -196,15 +197,17 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   rep.autoSpc = static_cast<int>(a.autoSpc.size());
   if (a.dofs.empty()) throw ModeExtractionError("every DOF of the model is constrained");
 
+  Index grounded = 0;
+  const MatrixXd rigid = rigidBasis(model, g, a, &rep.rigidResidual, &grounded);
+  const Index r = rigid.cols();
+  rep.groundedRigidMotions = static_cast<int>(grounded);
   if (const auto iface = interfaceOf(a, o)) {
     c.boundary = Boundary::Cantilever;
     c.interfaceGrid = *iface;
-  } else {
-    c.boundary = a.constrained.empty() ? Boundary::FreeFree : Boundary::Constrained;
+  } else { // springs to ground constrain as SPCs do
+    c.boundary =
+        a.constrained.empty() && grounded == 0 ? Boundary::FreeFree : Boundary::Constrained;
   }
-
-  const MatrixXd rigid = rigidBasis(model, g, a, &rep.rigidResidual);
-  const Index r = rigid.cols();
   rep.rigidBodyMotions = static_cast<int>(r);
 
   eig::RealModeOptions ro;

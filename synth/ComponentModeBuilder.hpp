@@ -37,8 +37,9 @@ struct ModeExtractionOptions {
 
 struct ModeExtractionReport {
   int gDofs = 0, aDofs = 0, autoSpc = 0;
-  int rigidBodyMotions = 0; // rigid motions the constraints allow (6 free-free, 0 cantilever)
-  double rigidResidual = 0; // max ||K d|| / (||K|| ||d||) of the built rigid-body vectors
+  int rigidBodyMotions = 0;     // rigid motions the constraints allow (6 free-free, 0 cantilever)
+  double rigidResidual = 0;     // max ||K d|| / (||K|| ||d||) of the built rigid-body vectors
+  int groundedRigidMotions = 0; // rigid motions no SPC removes but springs to ground hold
   double maxBackwardError = 0;
   bool everyMode = false;    // --nmodes reached the DOFs with mass: every finite mode returned
   eig::RealModeResult solve; // the solver's outcome (shapes moved out)

@@ -6,6 +6,7 @@
 #include "fem/DeckReader.hpp"
 #include "fem/ModelGenerators.hpp"
 #include "synth/ModalDatabase.hpp"
+#include "synth/StationBoundary.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -33,6 +34,24 @@ fem::Model beam(int elements, fem::UniformBeamSpec::Boundary b, bool planar, dou
   s.ratioI2 = ratioI2;
   s.area = area; // large A puts the axial modes far above the bending ones
   return fem::readDeckText(fem::uniformBeamDeck(s), "beam.bdf");
+}
+
+/// A free-free steel lattice of 3 x 2 x 2 bays, grid 1 at the origin.
+std::string frameDeck() {
+  fem::LatticeSpec s;
+  s.nx = 3;
+  s.ny = 2;
+  s.nz = 2;
+  return fem::latticeDeck(s);
+}
+
+/// The `nmodes` lowest modes of the deck's own constraints.
+synth::ComponentModes lowestModes(const fem::Model& model, int nmodes,
+                                  synth::ModeExtractionReport* report) {
+  synth::ModeExtractionOptions o;
+  o.component = "c";
+  o.nmodes = nmodes;
+  return synth::extractComponentModes(model, o, report);
 }
 
 /// Closed form for the report's beam: w = (bL)^2 sqrt(EI / (m L^4)), and EI was set so that
@@ -156,16 +175,9 @@ TEST(ComponentModeBuilder, NmodesBeyondTheMassRankGivesEveryFiniteMode) {
 }
 
 TEST(ComponentModeBuilder, FreeFreeFrameSixRigidModes) {
-  fem::LatticeSpec s;
-  s.nx = 3;
-  s.ny = 2;
-  s.nz = 2;
-  const fem::Model model = fem::readDeckText(fem::latticeDeck(s), "frame.bdf");
-  synth::ModeExtractionOptions o;
-  o.component = "frame";
-  o.nmodes = 12;
+  const fem::Model model = fem::readDeckText(frameDeck(), "frame.bdf");
   synth::ModeExtractionReport rep;
-  const synth::ComponentModes c = synth::extractComponentModes(model, o, &rep);
+  const synth::ComponentModes c = lowestModes(model, 12, &rep);
   EXPECT_EQ(c.boundary, synth::Boundary::FreeFree);
   EXPECT_EQ(c.rigidBodyModes, 6);
   EXPECT_LT(rep.rigidResidual, 1e-12);
@@ -176,6 +188,26 @@ TEST(ComponentModeBuilder, FreeFreeFrameSixRigidModes) {
   expectEigenProperties(model, c);
   // Rigid properties from M: total mass of the steel lattice.
   EXPECT_GT(c.rigid.mass, 0.0);
+}
+
+TEST(ComponentModeBuilder, SpringsToGroundMakeAConstrainedComponent) {
+  // The free-free lattice on one grounded axial spring (CELAS2, G2 blank) and no SPC: five rigid
+  // motions are left, tx is held elastically, so the component is not free-free and cannot
+  // float as a station keeping tx.
+  std::string deck = frameDeck();
+  deck.insert(deck.rfind("ENDDATA"), "CELAS2,9001,1.0E6,1,1\n");
+  const fem::Model model = fem::readDeckText(deck, "sprung.bdf");
+  synth::ModeExtractionReport rep;
+  const synth::ComponentModes c = lowestModes(model, 8, &rep);
+  EXPECT_EQ(c.boundary, synth::Boundary::Constrained);
+  EXPECT_EQ(rep.rigidBodyMotions, 5);
+  EXPECT_EQ(rep.groundedRigidMotions, 1);
+  EXPECT_EQ(c.rigidBodyModes, 5);
+  expectEigenProperties(model, c);
+  const auto problem = synth::stationBoundaryProblem(c, {true, true, true, true, true, true});
+  ASSERT_TRUE(problem);
+  EXPECT_NE(problem->find("block the rigid motion tx"), std::string::npos) << *problem;
+  EXPECT_FALSE(synth::stationBoundaryProblem(c, {false, true, true, true, true, true}));
 }
 
 TEST(ComponentModeBuilder, SquareSectionRepeatedPairsAreResolved) {

@@ -139,7 +139,12 @@ int runModes(const std::vector<std::string>& args) {
   std::cout << ") from " << model.source << " -> " << out.string() << '\n'
             << "DOFs: g-set " << report.gDofs << ", a-set " << report.aDofs << ", AUTOSPC "
             << report.autoSpc << "; rigid-body motions " << report.rigidBodyMotions << " (residual "
-            << report.rigidResidual << ")\n"
+            << report.rigidResidual << ")"
+            << (report.groundedRigidMotions > 0
+                    ? ", " + std::to_string(report.groundedRigidMotions) +
+                          " more held by springs to ground"
+                    : std::string())
+            << '\n'
             << (report.everyMode ? "every finite mode: " + std::to_string(c.frequencyHz.size()) +
                                        ", the rank of the a-set mass (--nmodes asked for as "
                                        "many or more)\n"
