@@ -187,8 +187,9 @@ struct SolveSession {
         std::min(dim, std::max(static_cast<int>(std::ceil(opt.lanczosBasisFactor * nevRun)) + 1,
                                nevRun + 20));
     const double sigma = op.shift();
-    const auto run = detail::runShiftInvertLanczos(op, s.M_, nevRun, ncv, opt.tolerance,
-                                                   opt.maxIterations, startVector());
+    const auto run = dim < 2 ? detail::oneVectorRun(op, s.K_, s.M_, startVector())
+                             : detail::runShiftInvertLanczos(op, s.M_, nevRun, ncv, opt.tolerance,
+                                                             opt.maxIterations, startVector());
     ++runIndex;
     ++res.lanczosRuns;
     res.iterations += run.iterations;

@@ -2,6 +2,7 @@
 
 #include "eigen/detail/Arpack.hpp"
 
+#include <cmath>
 #include <vector>
 
 namespace flexdyn::eig::detail {
@@ -61,6 +62,22 @@ LanczosRun runShiftInvertLanczos(const ShiftInvertOperator& op,
   run.converged = nconv;
   run.eigenvalues = d.head(nconv);
   run.vectors = z.leftCols(nconv);
+  return run;
+}
+
+LanczosRun oneVectorRun(const ShiftInvertOperator& op, const Eigen::SparseMatrix<double>& K,
+                        const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& start) {
+  LanczosRun run;
+  const Eigen::VectorXd mStart = M * start;
+  Eigen::VectorXd z(start.size());
+  op.performOp(mStart.data(), z.data());
+  run.operatorApplications = 1;
+  const double mz = z.dot(M * z);
+  if (!(mz > 0.0) || !std::isfinite(mz)) return run; // start M-orthogonal to the mode
+  z /= std::sqrt(mz);
+  run.converged = 1;
+  run.eigenvalues = Eigen::VectorXd::Constant(1, z.dot(K * z));
+  run.vectors = z;
   return run;
 }
 

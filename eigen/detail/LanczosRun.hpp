@@ -27,4 +27,9 @@ LanczosRun runShiftInvertLanczos(const ShiftInvertOperator& op,
                                  const Eigen::SparseMatrix<double>& M, int nev, int ncv,
                                  double tolerance, int maxIterations, const Eigen::VectorXd& start);
 
+/// The same outcome when rank(M) = 1, where ARPACK cannot run (it needs nev < ncv <= rank):
+/// range(OP) is one vector, the only finite mode, so z = OP start, λ = zᵀKz / zᵀMz.
+LanczosRun oneVectorRun(const ShiftInvertOperator& op, const Eigen::SparseMatrix<double>& K,
+                        const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& start);
+
 } // namespace flexdyn::eig::detail

@@ -29,8 +29,7 @@ TEST(ModeNormalization, MassNormalisation) {
   Modes m = cantileverModes();
   m.shapes *= 3.7;
   const NormalizationResult r = normalizeModes(m.shapes, m.b.M);
-  for (Eigen::Index c = 0; c < 4; ++c)
-    EXPECT_NEAR(r.generalizedMasses(c), 1.0, 1e-13);
+  for (Eigen::Index c = 0; c < 4; ++c) EXPECT_NEAR(r.generalizedMasses(c), 1.0, 1e-13);
   EXPECT_TRUE(r.degenerate.empty());
 }
 

@@ -1,7 +1,7 @@
 // RealModeSolver on uniform Euler–Bernoulli beams: closed-form frequencies, residuals,
 // M-orthonormality, Sturm counts, f_max and band requests against a dense reference solve.
-#include "eigen/EigenError.hpp"
 #include "eigen/RealModeSolver.hpp"
+#include "eigen/EigenError.hpp"
 
 #include "BeamMatrices.hpp"
 #include "ModeCheck.hpp"
@@ -135,24 +135,33 @@ TEST(RealModeSolver, EveryFiniteModeOfASmallModel) {
   expectGoodModes(c, rc, 0);
   EXPECT_THROW(consistent.lowest(static_cast<int>(c.K.rows()) + 1), EigenArgumentError);
 
-  const auto l = planarBeam(12, kL, kEI, kMass, MassModel::Lumped, Support::Cantilever);
-  RealModeSolver lumped(l.K, l.M);
-  ASSERT_EQ(lumped.finiteModes(), 12);
-  const RealModeResult rl = lumped.lowest(12);
-  ASSERT_EQ(rl.status, SolveStatus::Success) << rl.message;
-  ASSERT_EQ(rl.size(), 12);
-  EXPECT_EQ(rl.sturmCount, 12);
-  // K_c = K_ww - K_wt K_tt^-1 K_tw on the translations (even DOFs), M_ww = diag.
-  const Eigen::MatrixXd K(l.K), M(l.M);
-  std::vector<Eigen::Index> w, t;
-  for (Eigen::Index i = 0; i < K.rows(); ++i) (i % 2 == 0 ? w : t).push_back(i);
-  const Eigen::MatrixXd Kc = K(w, w) - K(w, t) * K(t, t).ldlt().solve(K(t, w));
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Kc + Kc.transpose()),
-                                                                     M(w, w));
-  for (Eigen::Index i = 0; i < 12; ++i)
-    EXPECT_NEAR(rl.eigenvalues(i), es.eigenvalues()(i), denseTol(es.eigenvalues(), int(i))) << i;
-  EXPECT_LT(orthonormalityError(l.M, rl.shapes), 1e-10);
-  EXPECT_THROW(lumped.lowest(13), EigenArgumentError);
+  // One lumped element: rank(M) = 1, where ARPACK cannot run (nev < ncv <= rank).
+  for (const int e : {12, 1}) {
+    const auto l = planarBeam(e, kL, kEI, kMass, MassModel::Lumped, Support::Cantilever);
+    RealModeSolver lumped(l.K, l.M);
+    ASSERT_EQ(lumped.finiteModes(), e);
+    const RealModeResult rl = lumped.lowest(e);
+    ASSERT_EQ(rl.status, SolveStatus::Success) << rl.message;
+    ASSERT_EQ(rl.size(), e);
+    EXPECT_EQ(rl.sturmCount, e);
+    // K_c = K_ww - K_wt K_tt^-1 K_tw on the translations (even DOFs), M_ww = diag.
+    const Eigen::MatrixXd K(l.K), M(l.M);
+    std::vector<Eigen::Index> w, t;
+    for (Eigen::Index i = 0; i < K.rows(); ++i) (i % 2 == 0 ? w : t).push_back(i);
+    const Eigen::MatrixXd Kc = K(w, w) - K(w, t) * K(t, t).ldlt().solve(K(t, w));
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Kc + Kc.transpose()),
+                                                                       M(w, w));
+    for (Eigen::Index i = 0; i < e; ++i)
+      EXPECT_NEAR(rl.eigenvalues(i), es.eigenvalues()(i), denseTol(es.eigenvalues(), int(i)))
+          << e << " elements, mode " << i;
+    EXPECT_LT(orthonormalityError(l.M, rl.shapes), 1e-10);
+    EXPECT_THROW(lumped.lowest(e + 1), EigenArgumentError);
+  }
+  // One element in closed form: the tip spring 3 EI / L^3 of a cantilever whose tip rotates
+  // freely, on the lumped tip mass m L / 2.
+  const auto one = planarBeam(1, kL, kEI, kMass, MassModel::Lumped, Support::Cantilever);
+  const double lambda = RealModeSolver(one.K, one.M).lowest(1).eigenvalues(0);
+  EXPECT_NEAR(lambda, (3 * kEI / (kL * kL * kL)) / (kMass * kL / 2), 1e-10 * lambda);
 }
 
 TEST(RealModeSolver, MassOfLowerRankThanItsDofs) {

@@ -69,8 +69,7 @@ TEST(RepeatedModes, FreeFreeSixRigidModesAndPairsBelowFmax) {
   const Eigen::VectorXd dense = denseEigenvalues(b.K, b.M);
   // f_max in the first clear gap above the 7th elastic eigenvalue (never inside a pair).
   Eigen::Index k = 12;
-  while (dense(k + 1) < dense(k) * (1 + 1e-3))
-    ++k;
+  while (dense(k + 1) < dense(k) * (1 + 1e-3)) ++k;
   const Eigen::Index expected = k + 1;
   const double fmax = 0.5 * (hz(dense(k)) + hz(dense(k + 1)));
   RealModeOptions opts;
@@ -81,8 +80,7 @@ TEST(RepeatedModes, FreeFreeSixRigidModesAndPairsBelowFmax) {
   ASSERT_EQ(r.size(), expected);
   EXPECT_EQ(r.sturmCount, expected);
   EXPECT_EQ(countZeroModes(r.frequenciesHz), 6);
-  for (int i = 0; i < 6; ++i)
-    EXPECT_LT(std::abs(r.frequenciesHz(i)), 1e-4 * r.frequenciesHz(6));
+  for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(r.frequenciesHz(i)), 1e-4 * r.frequenciesHz(6));
   for (Eigen::Index i = 6; i < r.size(); ++i) {
     EXPECT_NEAR(r.eigenvalues(i), dense(i), 1e-9 * dense(i) + 1e-13 * dense.maxCoeff()) << i;
     EXPECT_LT(relativeResidual(b.K, b.M, r, i), std::max(1e-8, 2 * residualFloor(b.K, b.M, r, i)));

@@ -123,6 +123,19 @@ TEST_F(Cli, ModesOfAMasslessDeckNameTheDeckAndWriteNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "db.h5"));
 }
 
+TEST_F(Cli, ModesOfASingleDofDeck) {
+  // data/decks/sdof_spring_mass.bdf: k = 400 lbf/ft to ground, m = 1 slug, f = sqrt(k/m)/2pi =
+  // 3.1830989 Hz, the only finite mode (ARPACK cannot run on one DOF). The spring holds the
+  // only rigid motion, so the component is constrained.
+  const std::string deck = std::string(FLEXDYN_SOURCE_DIR) + "/data/decks/sdof_spring_mass.bdf";
+  const Result r = runFlexdyn("modes " + deck + " --out db.h5 --component c --nmodes 3", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("component c (constrained)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 more held by springs to ground"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("every finite mode: 1"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n +1 +3\\.1830989 "))) << r.out;
+}
+
 TEST_F(Cli, ModesOptionsOutOfRangeAreUsageErrors) {
   // Checked before the deck is read: exit 2, the option named, nothing written.
   const fs::path deck =
