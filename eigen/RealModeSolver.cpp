@@ -198,6 +198,11 @@ struct SolveSession {
     w.converged = run.converged;
     if (run.info < 0 || run.info == 3 || run.extractInfo != 0) {
       arpackError = run.info < 0 || run.extractInfo != 0;
+      if (arpackError)
+        res.message = "ARPACK error at sigma = " + fmt(sigma) + " (dsaupd info " +
+                      std::to_string(run.info) + ", dseupd info " +
+                      std::to_string(run.extractInfo) + ", n = " + std::to_string(n) +
+                      ", nev = " + std::to_string(nevRun) + ", ncv = " + std::to_string(ncv) + ")";
       log("Lanczos at sigma = " + fmt(sigma) + ": ARPACK info " + std::to_string(run.info) +
           ", dseupd info " + std::to_string(run.extractInfo));
       if (!arpackError) anyNotConverged = true;
