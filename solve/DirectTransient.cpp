@@ -71,8 +71,7 @@ Schedule schedule(const TransientOptions& o) {
 /// Rows of a sparse matrix at `rows` (g-set indices): S A with S the row selection.
 SparseMatrix selectRows(const SparseMatrix& A, const std::vector<int>& rows) {
   std::vector<Eigen::Triplet<double>> t;
-  for (size_t i = 0; i < rows.size(); ++i)
-    t.emplace_back(static_cast<int>(i), rows[i], 1.0);
+  for (size_t i = 0; i < rows.size(); ++i) t.emplace_back(static_cast<int>(i), rows[i], 1.0);
   SparseMatrix S(static_cast<int>(rows.size()), A.rows());
   S.setFromTriplets(t.begin(), t.end());
   return S * A;
@@ -161,8 +160,7 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
   // Loads: f_a = Tᵀ f_g (row gi of T), constrained DOFs go straight to the reactions.
   const Eigen::SparseMatrix<double, Eigen::RowMajor> Trow = a.T;
   std::vector<bool> autoSpc(ng, false);
-  for (const fem::Dof& d : a.autoSpc)
-    autoSpc[g.dofs.index(d.grid, d.component)] = true;
+  for (const fem::Dof& d : a.autoSpc) autoSpc[g.dofs.index(d.grid, d.component)] = true;
   std::vector<MappedLoad> mapped;
   for (const NodalLoad& l : loads) {
     const std::string what =
@@ -190,8 +188,7 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     res.gridIds = options.grids;
   }
   std::vector<int> gridIndex; // g-set index of component 1 of each output grid
-  for (int id : res.gridIds)
-    gridIndex.push_back(g.dofs.index(id, 1));
+  for (int id : res.gridIds) gridIndex.push_back(g.dofs.index(id, 1));
   std::optional<BeamForceRecovery> beams;
   try {
     beams.emplace(model, g.dofs, options.elements, options.includePreload);
@@ -240,8 +237,7 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     fcon.setZero();
     for (const MappedLoad& m : mapped) {
       const double value = (*m.history)(t);
-      for (const auto& [i, c] : m.aset)
-        f[i] += c * value;
+      for (const auto& [i, c] : m.aset) f[i] += c * value;
       if (m.spcRow >= 0) fcon[m.spcRow] += value;
     }
   };
@@ -317,8 +313,8 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     if (!du.allFinite()) {
       res.status = TransientStatus::NonFinite;
       res.message = "non-finite displacement at step " + std::to_string(n + 1) +
-                    " (t = " + fmt(t1) + "): stopped; outputs up to t = " + fmt(res.time.back()) +
-                    " kept";
+                    " (t = " + fmt(t1) +
+                    "): stopped; the last finite output is at t = " + fmt(res.time.back());
       break;
     }
     // a_{n+1} = c0 Δu - c2 v_n - c3 a_n;  v_{n+1} = v_n + Δt((1-γ) a_n + γ a_{n+1})
