@@ -1,6 +1,7 @@
 #include "synth/ModeSelection.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -20,6 +21,13 @@ std::string number(double v) {
   os.precision(6);
   os << v;
   return os.str();
+}
+
+/// A value the user gave, exactly as it reads back (0.99999999, not 1).
+std::string asGiven(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 /// Position of mode `m` among the candidates, or -1.
@@ -159,7 +167,7 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
     all.minCoeff(&worst);
     // Round-off in sums of shares near 1: a target of 1.0 is met by a share of 1 - 1e-12.
     if (all[worst] < q.target - 1e-12)
-      throw SelectionError("target " + number(q.target) + " is unreachable in " +
+      throw SelectionError("target " + asGiven(q.target) + " is unreachable in " +
                            r.columns[static_cast<size_t>(worst)] + ": all " + std::to_string(n) +
                            " modes give " + number(all[worst]) +
                            " (achievable: " + number(all.minCoeff()) + ")");
@@ -188,8 +196,8 @@ Selection selectModes(const Ranking& r, const SelectionRequest& q) {
     for (Eigen::Index k = 0; k < n; ++k)
       if (best[k] >= q.target) chosen.insert(r.modes[static_cast<size_t>(k)]);
     if (chosen.empty())
-      throw SelectionError("no mode has a " + r.measure + " share of " + number(q.target) + " in " +
-                           cols + " (the largest is " + number(best.maxCoeff()) + ")");
+      throw SelectionError("no mode has a " + r.measure + " share of " + asGiven(q.target) +
+                           " in " + cols + " (the largest is " + number(best.maxCoeff()) + ")");
     sel.criterion = "threshold " + r.measure + " " + cols;
     sel.target = q.target;
     break;

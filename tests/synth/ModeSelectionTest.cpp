@@ -101,6 +101,13 @@ TEST(ModeSelection, UnreachableTargetSaysWhatIsAchievable) {
     EXPECT_NE(m.find("unreachable in y"), std::string::npos) << m;
     EXPECT_NE(m.find("achievable: 0.9192"), std::string::npos) << m;
   }
+  try { // the target as given, not rounded to 6 digits ("target 1 is unreachable")
+    select(r, Criterion::Target, 0.99999999);
+    FAIL();
+  } catch (const synth::SelectionError& e) {
+    EXPECT_NE(std::string(e.what()).find("target 0.99999999 is unreachable"), std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(select(r, Criterion::Target, 0.0), synth::ParticipationError);
   EXPECT_THROW(select(r, Criterion::Target, 1.5), synth::ParticipationError);
 }
