@@ -131,7 +131,7 @@ TEST_F(Cli, ModesOfASingleDofDeck) {
   const Result r = runFlexdyn("modes " + deck + " --out db.h5 --component c --nmodes 3", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("component c (constrained)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("1 more held by springs to ground"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 more held elastically (springs to ground)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("every finite mode: 1"), std::string::npos) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n +1 +3\\.1830989 "))) << r.out;
 }

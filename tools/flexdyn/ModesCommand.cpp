@@ -142,7 +142,7 @@ int runModes(const std::vector<std::string>& args) {
             << report.rigidResidual << ")"
             << (report.groundedRigidMotions > 0
                     ? ", " + std::to_string(report.groundedRigidMotions) +
-                          " more held by springs to ground"
+                          " more held elastically (springs to ground)"
                     : std::string())
             << '\n'
             << (report.everyMode ? "every finite mode: " + std::to_string(c.frequencyHz.size()) +
