@@ -135,7 +135,7 @@ TEST(RealModeSolver, EveryFiniteModeOfASmallModel) {
   expectGoodModes(c, rc, 0);
   EXPECT_THROW(consistent.lowest(static_cast<int>(c.K.rows()) + 1), EigenArgumentError);
 
-  // One lumped element: rank(M) = 1, where ARPACK cannot run (nev < ncv <= rank).
+  // 12 lumped elements, and one: rank(M) = 1, where ARPACK cannot run (nev < ncv <= rank).
   for (const int e : {12, 1}) {
     const auto l = planarBeam(e, kL, kEI, kMass, MassModel::Lumped, Support::Cantilever);
     RealModeSolver lumped(l.K, l.M);
