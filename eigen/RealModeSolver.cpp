@@ -28,6 +28,8 @@ const char* toString(SolveStatus status) {
     return "Sturm mismatch";
   case SolveStatus::ArpackError:
     return "ARPACK error";
+  case SolveStatus::IndefiniteStiffness:
+    return "indefinite stiffness";
   }
   return "unknown";
 }
@@ -367,8 +369,9 @@ struct SolveSession {
       res.frequenciesHz(c) =
           std::copysign(std::sqrt(std::abs(p.lambda)), p.lambda) / (2.0 * std::numbers::pi);
       res.shapes.col(c) = p.phi;
+      const double r = (kx - p.lambda * mx).norm(); // 0 / 0 when K = 0 and λ = 0: exact
       res.backwardErrors(c) =
-          (kx - p.lambda * mx).norm() / ((s.normK_ + std::abs(p.lambda) * s.normM_) * p.phi.norm());
+          r > 0 ? r / ((s.normK_ + std::abs(p.lambda) * s.normM_) * p.phi.norm()) : 0.0;
     }
   }
 
@@ -449,6 +452,12 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
   if (fs != FactorStatus::Success) {
     res.message = "factorisation at sigma = " + fmt(start) + ": " + toString(fs);
     return done(SolveStatus::FactorizationFailed);
+  }
+  if (!bandAbove && op_.negativeCount() > 0) {
+    res.message = std::to_string(op_.negativeCount()) +
+                  " eigenvalue(s) below omega^2 = " + fmt(op_.shift()) +
+                  ": K is not positive semi-definite";
+    return done(SolveStatus::IndefiniteStiffness);
   }
   const Index Sa = op_.negativeCount();
   ss.lower = op_.shift();

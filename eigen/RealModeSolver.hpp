@@ -42,6 +42,7 @@ enum class SolveStatus {
   MissingModes,        ///< Sturm count exceeds the modes found
   SturmMismatch,       ///< more modes found than the Sturm count allows
   ArpackError,         ///< ARPACK reported an error (info < 0)
+  IndefiniteStiffness, ///< eigenvalues far below zero: K is not positive semi-definite
 };
 
 const char* toString(SolveStatus status);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numeric>
 #include <sstream>
 
 namespace flexdyn::synth {
@@ -93,7 +94,8 @@ MatrixXd rigidBasis(const fem::Model& model, const fem::StructuralMatrices& g,
   std::vector<Index> keep;
   double worst = 0;
   for (Index j = 0; j < V.cols(); ++j) {
-    const double rel = (a.K * V.col(j)).norm() / (kNorm * V.col(j).norm());
+    const double kv = (a.K * V.col(j)).norm(); // K = 0 (springs of zero rate): nothing holds
+    const double rel = kv > 0 ? kv / (kNorm * V.col(j).norm()) : 0.0;
     if (rel <= 1e-9) {
       keep.push_back(j);
       worst = std::max(worst, rel);
@@ -236,11 +238,32 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
         " (K - sigma M singular at a negative shift means some motion has neither stiffness "
         "nor mass, e.g. the twist of a lumped-mass beam about its own axis: add mass with "
         "PARAM,COUPMASS,1 or CONM2 inertia, or constrain it)");
+  constexpr const char* kUnstable =
+      " (a negative spring rate or stiffness, or a compressive preload beyond buckling): the "
+      "structure is unstable and has no vibration mode there";
+  if (res.status == eig::SolveStatus::IndefiniteStiffness)
+    throw ModeExtractionError("eigensolver: " + res.message + kUnstable);
   if (!res.ok()) throw ModeExtractionError(std::string("eigensolver: ") + res.message);
 
   Index zeros = eig::countZeroModes(res.frequenciesHz, 1e-4);
-  if (request.kind == eig::ModeRequest::Kind::BelowFrequency && res.size() <= r)
-    zeros = res.size(); // nothing elastic below f_max: every mode found is a rigid one
+  if (request.kind != eig::ModeRequest::Kind::Band && res.size() <= r)
+    zeros = res.size(); // nothing elastic below f_max, or none at all: every mode is rigid
+  // Zero modes are the `zeros` smallest in |f|; any other negative eigenvalue is an instability.
+  std::vector<Index> byMagnitude(static_cast<std::size_t>(res.size()));
+  std::iota(byMagnitude.begin(), byMagnitude.end(), Index{0});
+  std::sort(byMagnitude.begin(), byMagnitude.end(), [&](Index i, Index j) {
+    return std::abs(res.frequenciesHz[i]) < std::abs(res.frequenciesHz[j]);
+  });
+  for (std::size_t k = static_cast<std::size_t>(zeros); k < byMagnitude.size(); ++k)
+    if (const Index m = byMagnitude[k]; res.eigenvalues[m] < 0) {
+      Index most = 0;
+      res.shapes.col(m).cwiseAbs().maxCoeff(&most);
+      std::ostringstream s;
+      s << "a mode with omega^2 = " << res.eigenvalues[m] << " < 0, moving "
+        << fem::toString(a.dofs[static_cast<std::size_t>(most)])
+        << " most: K is not positive semi-definite" << kUnstable;
+      throw ModeExtractionError(s.str());
+    }
   if (zeros > r) {
     throw ModeExtractionError(mechanismMessage(a, res.shapes.leftCols(zeros), rigid, r));
   }

@@ -2,6 +2,7 @@
 // matrices, assembled sparse with both triangles stored.
 //  * planarBeam: 2 DOF per node (w, θ), uniform, consistent or lumped mass (lumped: m h/2 on
 //    the translations, massless rotations → singular M), cantilever (node 0 clamped) or free.
+//  * oneDof: a spring and a mass.
 //  * spaceBeam: 6 DOF per node, square section (I_y = I_z) along an arbitrary axis, so every
 //    bending frequency is an exact pair whose eigenvectors are not aligned with global axes.
 #pragma once
@@ -123,15 +124,13 @@ inline BeamMatrices spaceBeam(int elements, double length, double EA, double EI,
     m(0, 0) = m(6, 6) = 0.5 * massPerLength * h;
   }
   Mat12 T = Mat12::Zero();
-  for (int b = 0; b < 4; ++b)
-    T.block<3, 3>(3 * b, 3 * b) = R;
+  for (int b = 0; b < 4; ++b) T.block<3, 3>(3 * b, 3 * b) = R;
   const Mat12 kg = T.transpose() * k * T, mg = T.transpose() * m * T;
 
   std::vector<Eigen::Triplet<double>> tk, tm;
   for (int e = 0; e < elements; ++e) {
     std::array<int, 12> dofs{};
-    for (int q = 0; q < 12; ++q)
-      dofs[q] = 6 * e + q - fixed;
+    for (int q = 0; q < 12; ++q) dofs[q] = 6 * e + q - fixed;
     detail::scatter<12>(tk, dofs, kg);
     detail::scatter<12>(tm, dofs, mg);
   }
@@ -148,6 +147,14 @@ inline double beamOmega(double betaL, double length, double EI, double massPerLe
 
 inline constexpr std::array<double, 5> kCantileverBetaL{1.8751040687, 4.6940911330, 7.8547574382,
                                                         10.9955407349, 14.1371683910};
+/// One DOF, K = [k], M = [m]: a spring and a mass.
+inline BeamMatrices oneDof(double k, double m) {
+  BeamMatrices out{SparseMatrix(1, 1), SparseMatrix(1, 1)};
+  out.K.insert(0, 0) = k;
+  out.M.insert(0, 0) = m;
+  return out;
+}
+
 inline constexpr std::array<double, 5> kFreeFreeBetaL{4.7300407449, 7.8532046241, 10.9956078380,
                                                       14.1371654913, 17.2787596574};
 

@@ -107,10 +107,8 @@ TEST(SingularMass, AllFiniteModesOfASmallModel) {
 TEST(SingularMass, ASingleDof) {
   // k = 400, m = 1 (data/decks/sdof_spring_mass.bdf): ω² = 400, φ = ±1. ARPACK cannot run on
   // one DOF; range(OP) is the mode itself.
-  SparseMatrix K(1, 1), M(1, 1);
-  K.insert(0, 0) = 400.0;
-  M.insert(0, 0) = 1.0;
-  const RealModeResult r = RealModeSolver(K, M).lowest(1);
+  const auto b = oneDof(400.0, 1.0);
+  const RealModeResult r = RealModeSolver(b.K, b.M).lowest(1);
   ASSERT_EQ(r.status, SolveStatus::Success) << r.message;
   ASSERT_EQ(r.size(), 1);
   EXPECT_EQ(r.sturmCount, 1);

@@ -43,6 +43,34 @@ TEST(SolverStatus, IterationLimitIsNotConverged) {
   EXPECT_GE(r.lanczosRuns, 1);
 }
 
+TEST(SolverStatus, FarNegativeEigenvaluesAreIndefiniteStiffness) {
+  // A cantilever on a spring of -1e6 at its tip: an eigenvalue near -1e6 / m, far below what
+  // the downward shifts reach from the automatic sigma_0. A status that says so, not "missing".
+  auto b = planarBeam(20, 1.0, 1.0, 1.0, MassModel::Consistent, Support::Cantilever);
+  const Eigen::Index tip = b.K.rows() - 2;
+  b.K.coeffRef(tip, tip) -= 1e6;
+  RealModeSolver solver(b.K, b.M);
+  const RealModeResult r = solver.lowest(3);
+  EXPECT_EQ(r.status, SolveStatus::IndefiniteStiffness) << r.message;
+  EXPECT_NE(r.message.find("not positive semi-definite"), std::string::npos) << r.message;
+  EXPECT_EQ(r.size(), 0);
+  // The same matrices keep the Sturm count of a dense solve: one eigenvalue below zero.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(Eigen::MatrixXd(b.K),
+                                                                        Eigen::MatrixXd(b.M));
+  EXPECT_EQ((dense.eigenvalues().array() < 0).count(), 1);
+  EXPECT_LT(dense.eigenvalues()(0), r.sturmLower);
+}
+
+TEST(SolverStatus, ZeroStiffnessModeHasZeroBackwardError) {
+  // K = 0: the mode is exact (K phi - 0 M phi = 0); the backward error is 0, not 0/0.
+  const auto b = oneDof(0.0, 2.0);
+  const RealModeResult r = RealModeSolver(b.K, b.M).lowest(1);
+  ASSERT_EQ(r.status, SolveStatus::Success) << r.message;
+  ASSERT_EQ(r.size(), 1);
+  EXPECT_EQ(r.eigenvalues(0), 0.0);
+  EXPECT_EQ(r.backwardErrors(0), 0.0);
+}
+
 TEST(SolverStatus, BadArgumentsThrow) {
   const auto b = planarBeam(10, 1.0, 1.0, 1.0, MassModel::Consistent, Support::Cantilever);
   const auto c = planarBeam(11, 1.0, 1.0, 1.0, MassModel::Consistent, Support::Cantilever);

@@ -210,6 +210,36 @@ TEST(ComponentModeBuilder, SpringsToGroundMakeAConstrainedComponent) {
   EXPECT_FALSE(synth::stationBoundaryProblem(c, {false, true, true, true, true, true}));
 }
 
+TEST(ComponentModeBuilder, SpringRateZeroOrNegative) {
+  // data/decks/sdof_spring_mass.bdf with the spring's rate changed. Rate 0: the mass is free
+  // along x, one rigid-body mode. Negative rates: an unstable structure, named, whether the
+  // eigenvalue is found (-1e-6) or lies far below every shift tried (-5e3).
+  const auto deck = [](const std::string& rate) {
+    return fem::readDeckText("$ flexdyn units: length=ft mass=slug time=s force=lbf\n"
+                             "GRID,1,,0.,0.,0.,,23456\nCELAS2,1," +
+                                 rate + ",1,1,0,0\nCONM2,2,1,,1.0\n",
+                             "sdof.bdf");
+  };
+  synth::ModeExtractionReport rep;
+  const synth::ComponentModes free = lowestModes(deck("0."), 3, &rep);
+  EXPECT_EQ(rep.rigidBodyMotions, 1);
+  EXPECT_EQ(rep.groundedRigidMotions, 0);
+  ASSERT_EQ(free.frequencyHz.size(), 1);
+  EXPECT_EQ(free.rigidBodyModes, 1);
+  EXPECT_EQ(free.frequencyHz[0], 0.0);
+  EXPECT_EQ(rep.maxBackwardError, 0.0);
+  for (const char* rate : {"-1.E-6", "-5.E3"}) {
+    try {
+      lowestModes(deck(rate), 3, nullptr);
+      ADD_FAILURE() << rate;
+    } catch (const synth::ModeExtractionError& e) {
+      EXPECT_NE(std::string(e.what()).find("K is not positive semi-definite"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ComponentModeBuilder, SquareSectionRepeatedPairsAreResolved) {
   const fem::Model model = beam(60, fem::UniformBeamSpec::Boundary::Cantilever, false, 1.0);
   synth::ModeExtractionOptions o;

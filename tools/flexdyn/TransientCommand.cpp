@@ -130,7 +130,14 @@ int runTransient(const std::vector<std::string>& args) {
     std::fprintf(stderr, "flexdyn transient: %3ld%%  step %ld of %ld  t = %g\n",
                  100 * p.step / p.steps, p.step, p.steps, p.time);
   };
-  const solve::TransientResult res = solve::solveDirectTransient(model, g, a, loads, opt);
+  const solve::TransientResult res = [&] {
+    try {
+      return solve::solveDirectTransient(model, g, a, loads, opt);
+    } catch (
+        const solve::TransientInputError& e) { // a --load, --grids or --elements the deck lacks
+      throw solve::TransientInputError(model.source + ": " + e.what());
+    }
+  }();
   if (res.status != solve::TransientStatus::Success)
     throw std::runtime_error(model.source + ": " + res.message);
 
