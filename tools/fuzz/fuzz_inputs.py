@@ -7,7 +7,7 @@ flag what the project's rules forbid (README, "Bad input gets a clear error").
 Each case mutates one or two fields (numbers to 0, negative, huge, NaN; strings and arrays to
 odd values; duplicated, deleted or truncated lines), runs `flexdyn modes` or `transient` (decks)
 or `flexdyn simulate` (scenarios), and reports:
-  CRASH   a signal or an exit code other than 0, 1, 2 (or "terminate", "Assertion" on stderr)
+  CRASH   a signal or an exit code other than 0, 1, 2 (or "terminate called", "Assertion")
   LEFT    a failed run that left its output file behind
   VAGUE   a failed run whose message names no file
   NAN     a successful run that printed nan
@@ -33,7 +33,7 @@ def run(cmd, cwd, out):
     except subprocess.TimeoutExpired:
         return ['TIMEOUT']
     problems = []
-    if r.returncode < 0 or r.returncode > 2 or 'terminate' in r.stderr or 'Assertion' in r.stderr:
+    if r.returncode < 0 or r.returncode > 2 or 'terminate called' in r.stderr or 'Assertion' in r.stderr:
         problems.append('CRASH rc=%d %s' % (r.returncode, r.stderr.strip()[-300:]))
     elif r.returncode != 0:
         if os.path.exists(out):
