@@ -180,6 +180,9 @@ void runCvode(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulation
   check(CVodeSetMaxNumSteps(cv.mem, 100000000L), "CVodeSetMaxNumSteps");
   check(CVodeSetStopTime(cv.mem, o.duration), "CVodeSetStopTime");
   if (o.maxStep > 0) check(CVodeSetMaxStep(cv.mem, o.maxStep), "CVodeSetMaxStep");
+  // A step near round-off of t is a diverging or ill-scaled problem, not one to crawl through.
+  check(CVodeSetMinStep(cv.mem, 1e-14 * o.duration), "CVodeSetMinStep");
+  check(CVodeSetErrFile(cv.mem, nullptr), "CVodeSetErrFile"); // the failure is reported below
 
   Eigen::VectorXd y(n);
   for (std::size_t k = 1; k < times.size(); ++k) {
@@ -195,6 +198,11 @@ void runCvode(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulation
                  std::string("CVODE ") + CVodeGetReturnFlagName(flag) +
                      (ud.last != EvaluationStatus::Ok
                           ? " (last evaluation: " + Recorder::describe(ud.last) + ")"
+                          : std::string()) +
+                     (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE
+                          ? " (repeated failures, or the smallest step allowed, 1e-14 of the "
+                            "duration): the response diverges, or a load or property is far out "
+                            "of scale"
                           : std::string()));
       break;
     }

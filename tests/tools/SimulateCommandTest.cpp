@@ -219,4 +219,17 @@ TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
   expectFailure(
       variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
       ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
+  // Finite values whose products overflow: the mass matrix (m |r|^2), caught at set-up ...
+  expectFailure(
+      variant("far.toml", "attach_point = [0.0, 0.0, 0.0]", "attach_point = [0.0, 0.0, -1e300]")
+          .string(),
+      ".*far.toml:[0-9]+:[0-9]+: station: the system mass matrix at the initial state "
+      "is not finite");
+  // ... and a load that drives the response to overflow: CVODE stops at its smallest step (it
+  // crawled for minutes at steps of 1e-157 s before), the failure time and the cause named.
+  expectFailure(variant("huge.toml", "",
+                        "\n[[force]]\npoint = [0.0, 0.0, 0.0]\n"
+                        "force = [0.0, 1e300, 0.0]\n")
+                    .string(),
+                ".*huge.toml: simulation failed at t = .*the smallest step allowed");
 }
