@@ -40,7 +40,7 @@ def run(cmd, cwd, out):
             problems.append('LEFT ' + out)
         if not re.search(r'\.(bdf|toml|h5|csv)\b', r.stderr) and r.returncode == 1:
             problems.append('VAGUE ' + r.stderr.strip()[-200:])
-    elif re.search(r'\bnan\b', r.stdout.lower()):
+    elif re.search(r'(?<![\w:])[-+]?nan\b', r.stdout.lower()):  # a number, not 'step:nan'
         problems.append('NAN in the output')
     if os.path.exists(out):
         os.remove(out)
