@@ -130,11 +130,11 @@ int runTransient(const std::vector<std::string>& args) {
     std::fprintf(stderr, "flexdyn transient: %3ld%%  step %ld of %ld  t = %g\n",
                  100 * p.step / p.steps, p.step, p.steps, p.time);
   };
+  // A --load, --grids or --elements entry the deck lacks: the error names the deck.
   const solve::TransientResult res = [&] {
     try {
       return solve::solveDirectTransient(model, g, a, loads, opt);
-    } catch (
-        const solve::TransientInputError& e) { // a --load, --grids or --elements the deck lacks
+    } catch (const solve::TransientInputError& e) {
       throw solve::TransientInputError(model.source + ": " + e.what());
     }
   }();
