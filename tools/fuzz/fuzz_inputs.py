@@ -26,14 +26,16 @@ NUM = re.compile(r'[-+]?\d*\.\d*([EeDd][-+]?\d+)?')
 
 
 def run(cmd, cwd, out):
+    """The problems of one run (a list, empty when clean) and its exit code."""
     if os.path.exists(out):
         os.remove(out)
     try:
         r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=120)
     except subprocess.TimeoutExpired:
-        return ['TIMEOUT']
+        return ['TIMEOUT'], -1
     problems = []
-    if r.returncode < 0 or r.returncode > 2 or 'terminate called' in r.stderr or 'Assertion' in r.stderr:
+    aborted = 'terminate called' in r.stderr or 'Assertion' in r.stderr
+    if r.returncode < 0 or r.returncode > 2 or aborted:
         problems.append('CRASH rc=%d %s' % (r.returncode, r.stderr.strip()[-300:]))
     elif r.returncode != 0:
         if os.path.exists(out):
@@ -153,11 +155,7 @@ def main():
             cmd = ['simulate', case, '-q']
         open(case, 'w').write(text)
         out = os.path.join(a.work, 'case%d.h5' % n)
-        found = run([flexdyn] + cmd + ['--out', out], a.work, out)
-        if found == ['TIMEOUT']:
-            found, rc = ['TIMEOUT'], -1
-        else:
-            found, rc = found
+        found, rc = run([flexdyn] + cmd + ['--out', out], a.work, out)
         for p in found:
             print('%s: %s: %s' % (os.path.basename(case), ' '.join(cmd[:1]), p))
         problems += len(found)
