@@ -251,6 +251,10 @@ bool CoupledSystem::setUpLowRank() {
   }
   const Eigen::VectorXd y0 = restState();
   prepare(y0.data(), false); // M_ = M(0); F_ = its locked form, factored in place
+  // Finite inputs whose products overflow (m |r|^2 beyond 1e308) leave M with inf or NaN.
+  if (!M_.allFinite())
+    throw CoupledSystemError("the system mass matrix is not finite: an attach point, a CG, a mass "
+                             "or an inertia is far out of scale");
   if (!factored_) return false;
   McFull_ = M_;
   McInv_ = llt_->solve(Eigen::MatrixXd::Identity(nu_, nu_));

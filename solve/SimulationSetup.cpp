@@ -175,11 +175,6 @@ SimulationSetup buildSimulation(const Scenario& s) {
          "retained modes of " + name);
   }
   out.initialState = y;
-  // Finite inputs whose products overflow (m |r|^2 beyond 1e308) leave M with inf or NaN.
-  if (!sys.massMatrix(y).allFinite())
-    throw ScenarioError(s.station.at, "station",
-                        "the system mass matrix at the initial state is not finite: an attach "
-                        "point, a CG, a mass or an inertia is far out of scale");
 
   // Integration.
   const SimulationSpec& m = s.simulation;

@@ -219,12 +219,13 @@ TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
   expectFailure(
       variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
       ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
-  // Finite values whose products overflow: the mass matrix (m |r|^2), caught at set-up ...
+  // Finite values whose products overflow: the mass matrix (m |r|^2), caught when the coupled
+  // system builds M at rest ...
   expectFailure(
       variant("far.toml", "attach_point = [0.0, 0.0, 0.0]", "attach_point = [0.0, 0.0, -1e300]")
           .string(),
-      ".*far.toml:[0-9]+:[0-9]+: station: the system mass matrix at the initial state "
-      "is not finite");
+      ".*far.toml:[0-9]+:[0-9]+: station: the system mass matrix is not finite: an attach "
+      "point");
   // ... and a load that drives the response to overflow: CVODE stops at its smallest step (it
   // crawled for minutes at steps of 1e-157 s before), the failure time and the cause named.
   expectFailure(variant("huge.toml", "",
