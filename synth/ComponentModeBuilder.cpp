@@ -4,6 +4,7 @@
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckError.hpp"
 #include "fem/RigidBodyModes.hpp"
+#include "synth/detail/BasicAxes.hpp"
 
 #include <algorithm>
 #include <map>
@@ -43,7 +44,9 @@ std::optional<int> interfaceOf(const fem::ConstrainedSystem& a, const ModeExtrac
   return clamped;
 }
 
-eig::ModeRequest requestOf(const fem::Model& model, const ModeExtractionOptions& o) {
+} // namespace
+
+eig::ModeRequest modeRequest(const fem::Model& model, const ModeExtractionOptions& o) {
   if (o.nmodes) return eig::ModeRequest::lowest(*o.nmodes);
   if (o.fmax) return eig::ModeRequest::belowFrequency(*o.fmax);
   if (o.band) return eig::ModeRequest::band(o.band->first, o.band->second);
@@ -57,6 +60,8 @@ eig::ModeRequest requestOf(const fem::Model& model, const ModeExtractionOptions&
   throw fem::DeckError({model.source, 0}, "no mode request: give --nmodes, --fmax or --band, "
                                           "or METHOD = n with an EIGRL");
 }
+
+namespace {
 
 /// Largest absolute column sum, without densifying.
 double oneNorm(const SparseMatrix& A) {
@@ -134,22 +139,6 @@ std::string mechanismMessage(const fem::ConstrainedSystem& a, const MatrixXd& ze
   return s.str();
 }
 
-/// g-set (CD frames) to basic: u_basic = B u_cd, B = blockdiag(R_cd) per grid.
-SparseMatrix toBasic(const fem::Model& model, const fem::DofMap& dofs) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (const int id : dofs.gridIds()) {
-    const fem::Mat3 R = model.displacementAxes(id);
-    const int base = dofs.index(id, 1);
-    for (int b = 0; b < 2; ++b)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          if (R(i, j) != 0.0) t.emplace_back(base + 3 * b + i, base + 3 * b + j, R(i, j));
-  }
-  SparseMatrix B(dofs.size(), dofs.size());
-  B.setFromTriplets(t.begin(), t.end());
-  return B;
-}
-
 eig::Normalization normalizationOf(const std::string& how, const std::vector<Dof>& dofs) {
   if (how == "mass") return eig::Normalization::mass();
   if (how == "max") return eig::Normalization::max();
@@ -214,11 +203,13 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
 
   eig::RealModeOptions ro;
   ro.progress = o.progress;
-  eig::RealModeSolver solver(a.K, a.M, ro);
+  // The deck's PRELOAD cards stiffen (or soften) the structure: K + K_G (Figure 26).
+  const SparseMatrix K = a.KG.nonZeros() > 0 ? SparseMatrix(a.K + a.KG) : a.K;
+  eig::RealModeSolver solver(K, a.M, ro);
   if (solver.finiteModes() == 0)
     throw ModeExtractionError("no mass on any of the " + std::to_string(a.dofs.size()) +
                               " a-set DOFs: give the elements a density (MAT1 RHO) or add CONM2");
-  eig::ModeRequest request = requestOf(model, o);
+  eig::ModeRequest request = modeRequest(model, o);
   int requested = request.count;
   if (request.kind == eig::ModeRequest::Kind::Lowest && requested < 1)
     throw ModeExtractionError("the number of modes asked for must be at least 1 (got " +
@@ -289,7 +280,7 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   c.sturmCount = res.sturmCount;
 
   // Every grid's six DOFs, in basic axes.
-  const SparseMatrix B = toBasic(model, g.dofs);
+  const SparseMatrix B = detail::toBasic(model, g.dofs);
   c.shapes = B * (a.T * Phi);
   c.mass = SparseMatrix(B * g.M * SparseMatrix(B.transpose()));
   c.dofs.reserve(static_cast<size_t>(g.dofs.size()));

@@ -45,6 +45,10 @@ struct ModeExtractionReport {
   eig::RealModeResult solve; // the solver's outcome (shapes moved out)
 };
 
+/// The mode request: --nmodes, --fmax or --band, else the case control's METHOD (EIGRL).
+/// Throws fem::DeckError when there is none.
+eig::ModeRequest modeRequest(const fem::Model& model, const ModeExtractionOptions& options);
+
 /// The analysis set the modes are solved on: the options' SPC set, plus the interface grid
 /// clamped. Throws fem::DeckError for bad input.
 fem::ConstrainedSystem constrainForModes(const fem::Model& model, const fem::StructuralMatrices& g,

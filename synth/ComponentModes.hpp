@@ -65,6 +65,35 @@ struct Selection {
   double achieved = 0;   // the value the retained set reaches
 };
 
+/// Gyroscopic modes of the component spinning steadily (report eq. 16-24), stored under
+/// complex_modes/. Pair k has eigenvalue s_k = i omega_k (real part kept) and right shape x_k
+/// over `dofs` (basic axes), q = sum_k 2 Re(x_k Y_k). Normalisation: the state vector
+/// phi_k = [s_k x_k; x_k] of eq. 17 has phi_k^* D phi_k = i, i.e. (omega^2 x^H M x + x^H K' x) /
+/// omega = 1, and the largest |component| of x_k is real positive. Left shapes y_k satisfy
+/// y_k^T Q(s_k) = 0 (the conjugates of x_k for a conservative spinning structure).
+struct ComplexModes {
+  double spinRate = 0;                                       // rad per units_time
+  Eigen::Vector3d spinAxis = Eigen::Vector3d::UnitZ();       // unit, basic
+  Eigen::Vector3d spinPoint = Eigen::Vector3d::Zero();       // a point on the axis, basic
+  bool coriolis = true, softening = true, stiffening = true; // spin effects in the model
+  Eigen::VectorXd frequencyHz;                               // omega_k / 2 pi, ascending
+  Eigen::Matrix<double, Eigen::Dynamic, 2> eigenvalues;      // (Re s_k, Im s_k), rad per time
+  Eigen::MatrixXcd shapes;                                   // n_dof x n_pairs, right x_k
+  Eigen::MatrixXcd leftShapes;                               // n_dof x n_pairs, left y_k
+  Eigen::VectorXd damping;                                   // structural damping g per pair
+  std::vector<std::int64_t> signature;                       // +1, or -1 if omega^2 m + k < 0
+  std::optional<std::int64_t> sturmCount; // negatives of H(omega) at sturmFrequencyHz
+  double sturmFrequencyHz = 0;
+};
+
+/// Frequencies of the pairs against spin rate (a Campbell diagram): row r of `frequencyHz`
+/// holds the lowest pairs at spinRates[r] (NaN where fewer were computed), columns tracked from
+/// rate to rate by the shapes' correlation.
+struct CampbellTable {
+  Eigen::VectorXd spinRates; // rad per units_time
+  Eigen::MatrixXd frequencyHz;
+};
+
 /// Who wrote a component. `creator` is set by the caller; the database stamps the other two.
 struct Provenance {
   std::string creator;     // e.g. "flexdyn 0.1.0 modes"
@@ -92,6 +121,8 @@ struct ComponentModes {
   std::optional<std::int64_t> sturmCount; // eigenvalues below the highest stored one (check)
   std::optional<Participation> participation;
   std::optional<Selection> selection;
+  std::optional<ComplexModes> complexModes; // spinning: the gyroscopic modes at spinRate
+  std::optional<CampbellTable> campbell;    // spinning: frequencies against spin rate
   Provenance provenance;
 };
 

@@ -81,8 +81,7 @@ void writeInts(const Object& g, const std::string& name, const std::vector<std::
 
 std::string shapeText(const std::vector<hsize_t>& dims) {
   std::string s = "[";
-  for (std::size_t i = 0; i < dims.size(); ++i)
-    s += (i ? ", " : "") + std::to_string(dims[i]);
+  for (std::size_t i = 0; i < dims.size(); ++i) s += (i ? ", " : "") + std::to_string(dims[i]);
   return s + "]";
 }
 
@@ -169,6 +168,72 @@ std::string optionalString(const Object& g, const std::string& name) {
   return hasAttribute(g, name) ? readStringAttribute(g, name) : "";
 }
 
+void writeComplexMatrix(const Object& g, const std::string& name, const Eigen::MatrixXcd& m,
+                        const std::string& units) {
+  writeMatrix(g, name + "_real", m.real(), units);
+  writeMatrix(g, name + "_imag", m.imag(), units);
+}
+
+Eigen::MatrixXcd readComplexMatrix(const Object& g, const std::string& name, hsize_t rows,
+                                   hsize_t cols) {
+  const Array<double> re = readDoubles(g, name + "_real"), im = readDoubles(g, name + "_imag");
+  expectDims(re, {rows, cols});
+  expectDims(im, {rows, cols});
+  Eigen::MatrixXcd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  m.real() = toMatrix<Eigen::Dynamic>(re);
+  m.imag() = toMatrix<Eigen::Dynamic>(im);
+  return m;
+}
+
+void writeComplexModes(const Object& parent, const ComplexModes& x, const UnitNames& u) {
+  Object g = createGroup(parent, "complex_modes");
+  writeAttribute(g, "spin_rate", x.spinRate);
+  writeAttribute(g, "coriolis", std::int64_t{x.coriolis});
+  writeAttribute(g, "softening", std::int64_t{x.softening});
+  writeAttribute(g, "stiffening", std::int64_t{x.stiffening});
+  if (x.sturmCount) {
+    writeAttribute(g, "sturm_count", *x.sturmCount);
+    writeAttribute(g, "sturm_frequency_hz", x.sturmFrequencyHz);
+  }
+  writeDataset(g, "spin_axis", x.spinAxis.data(), {3}, "1");
+  writeDataset(g, "spin_point", x.spinPoint.data(), {3}, u.L);
+  writeVector(g, "frequency_hz", x.frequencyHz, u.frequency());
+  writeMatrix(g, "eigenvalues", x.eigenvalues, "rad/" + u.T);
+  writeVector(g, "damping", x.damping, "1");
+  writeInts(g, "signature", x.signature);
+  const std::string shapeUnits =
+      u.L + " (components 1-3), rad (components 4-6), per unit complex modal coordinate";
+  writeComplexMatrix(g, "shapes", x.shapes, shapeUnits);
+  writeComplexMatrix(g, "left_shapes", x.leftShapes, shapeUnits);
+  g.h.close(g.at);
+}
+
+ComplexModes readComplexModes(const Object& parent, hsize_t nDof) {
+  const Object g = openChild(parent, "complex_modes");
+  ComplexModes x;
+  x.spinRate = readDoubleAttribute(g, "spin_rate");
+  x.coriolis = readIntAttribute(g, "coriolis") != 0;
+  x.softening = readIntAttribute(g, "softening") != 0;
+  x.stiffening = readIntAttribute(g, "stiffening") != 0;
+  if (hasAttribute(g, "sturm_count")) {
+    x.sturmCount = readIntAttribute(g, "sturm_count");
+    x.sturmFrequencyHz = readDoubleAttribute(g, "sturm_frequency_hz");
+  }
+  x.spinAxis = readVector(g, "spin_axis", 3);
+  x.spinPoint = readVector(g, "spin_point", 3);
+  const Array<double> f = readDoubles(g, "frequency_hz");
+  const hsize_t n = length(f);
+  x.frequencyHz = toVector(f);
+  x.eigenvalues = readRows<2>(g, "eigenvalues", n);
+  x.damping = readVector(g, "damping", n);
+  const Array<std::int64_t> sig = readInts(g, "signature");
+  expectDims(sig, {n});
+  x.signature = sig.values;
+  x.shapes = readComplexMatrix(g, "shapes", nDof, n);
+  x.leftShapes = readComplexMatrix(g, "left_shapes", nDof, n);
+  return x;
+}
+
 } // namespace
 
 void validate(const ComponentModes& c, const std::string& file) {
@@ -238,6 +303,39 @@ void validate(const ComponentModes& c, const std::string& file) {
                    allFinite(p->effectiveMass) && allFinite(p->mpf),
                "participation has non-finite values");
   }
+  if (const auto& x = c.complexModes) {
+    const Eigen::Index n = x->frequencyHz.size();
+    ck.require(std::isfinite(x->spinRate) && x->spinRate >= 0,
+               "complex_modes spin_rate must be finite and non-negative");
+    ck.require(allFinite(x->spinAxis) && std::abs(x->spinAxis.norm() - 1) < 1e-9,
+               "complex_modes spin_axis must be a unit vector");
+    ck.require(allFinite(x->spinPoint), "complex_modes spin_point is not finite");
+    ck.require(allFinite(x->frequencyHz) && (x->frequencyHz.array() > 0).all(),
+               "complex_modes frequency_hz must be finite and positive");
+    for (Eigen::Index i = 1; i < n; ++i)
+      ck.require(x->frequencyHz[i] >= x->frequencyHz[i - 1],
+                 "complex_modes frequency_hz is not ascending at pair " + std::to_string(i));
+    ck.size(x->eigenvalues.rows(), n, "complex_modes eigenvalues rows");
+    ck.size(x->shapes.rows(), nDof, "complex_modes shapes rows (n_dof)");
+    ck.size(x->shapes.cols(), n, "complex_modes shapes columns (n_pairs)");
+    ck.size(x->leftShapes.rows(), nDof, "complex_modes left shapes rows (n_dof)");
+    ck.size(x->leftShapes.cols(), n, "complex_modes left shapes columns (n_pairs)");
+    ck.size(x->damping.size(), n, "complex_modes damping");
+    ck.size(static_cast<Eigen::Index>(x->signature.size()), n, "complex_modes signature");
+    ck.require(allFinite(x->eigenvalues) && allFinite(x->shapes.real()) &&
+                   allFinite(x->shapes.imag()) && allFinite(x->leftShapes.real()) &&
+                   allFinite(x->leftShapes.imag()),
+               "complex_modes eigenvalues or shapes have non-finite values");
+    ck.require(allFinite(x->damping) && (x->damping.array() >= 0).all(),
+               "complex_modes damping must be finite and non-negative");
+    for (std::int64_t sg : x->signature)
+      ck.require(sg == 1 || sg == -1, "complex_modes signature must be +1 or -1");
+    if (x->sturmCount) ck.require(*x->sturmCount >= 0, "complex_modes sturm_count is negative");
+  }
+  if (const auto& t = c.campbell) {
+    ck.size(t->frequencyHz.rows(), t->spinRates.size(), "campbell frequency_hz rows (n_rates)");
+    ck.require(allFinite(t->spinRates), "campbell spin_rate has non-finite values");
+  }
   if (const auto& s = c.selection) {
     std::unordered_set<std::int64_t> picked;
     for (std::int64_t m : s->modes) {
@@ -274,8 +372,7 @@ void writeComponentGroup(const Object& components, const ComponentModes& c) {
   {
     std::vector<std::int64_t> dofs;
     dofs.reserve(2 * c.dofs.size());
-    for (const Dof& d : c.dofs)
-      dofs.insert(dofs.end(), {d.grid, d.component});
+    for (const Dof& d : c.dofs) dofs.insert(dofs.end(), {d.grid, d.component});
     writeDataset(g, "dofs", dofs.data(), {c.dofs.size(), 2});
   }
   {
@@ -315,6 +412,13 @@ void writeComponentGroup(const Object& components, const ComponentModes& c) {
     writeMatrix(part, "effective_mass", p->effectiveMass, u.sixDirections());
     writeMatrix(part, "mpf", p->mpf, "1");
     part.h.close(part.at);
+  }
+  if (const auto& x = c.complexModes) writeComplexModes(g, *x, u);
+  if (const auto& t = c.campbell) {
+    Object cg = createGroup(g, "campbell");
+    writeVector(cg, "spin_rate", t->spinRates, "rad/" + u.T);
+    writeMatrix(cg, "frequency_hz", t->frequencyHz, u.frequency());
+    cg.h.close(cg.at);
   }
   if (const auto& s = c.selection) {
     Object sel = createGroup(g, "selection");
@@ -388,6 +492,18 @@ ComponentModes readComponentGroup(const Object& g, const std::string& name, cons
         readRows<3>(part, "modal_force", nModes), readRows<3>(part, "modal_moment", nModes),
         readRows<6>(part, "effective_mass", nModes), readRows<6>(part, "mpf", nModes)};
   }
+  if (hasLink(g, "complex_modes")) c.complexModes = readComplexModes(g, nDof);
+  if (hasLink(g, "campbell")) {
+    const Object cg = openChild(g, "campbell");
+    const Array<double> rates = readDoubles(cg, "spin_rate");
+    CampbellTable t;
+    t.spinRates = toVector(rates);
+    const Array<double> f = readDoubles(cg, "frequency_hz");
+    if (f.dims.size() != 2 || f.dims[0] != length(rates))
+      fail<FormatError>(f.at, "has shape " + shapeText(f.dims) + ", expected [n_rates, n]");
+    t.frequencyHz = toMatrix<Eigen::Dynamic>(f);
+    c.campbell = std::move(t);
+  }
   if (hasLink(g, "selection")) {
     const Object sel = openChild(g, "selection");
     const Array<std::int64_t> picked = readInts(sel, "modes");
@@ -398,8 +514,7 @@ ComponentModes readComponentGroup(const Object& g, const std::string& name, cons
     // A writer may store 1-based mode numbers (MATLAB) if it says so.
     const std::int64_t base = hasAttribute(m, "index_base") ? readIntAttribute(m, "index_base") : 0;
     if (base != 0 && base != 1) fail<FormatError>(m.at, "index_base is neither 0 nor 1");
-    for (std::int64_t& k : c.selection->modes)
-      k -= base;
+    for (std::int64_t& k : c.selection->modes) k -= base;
   }
   try {
     validate(c, g.at.file);

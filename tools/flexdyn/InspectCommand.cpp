@@ -35,8 +35,7 @@ int runInspect(const std::vector<std::string>& args) {
                 "interface", "DOFs", "modes", "f_max [Hz]", ("mass [" + u.mass + "]").c_str());
   std::cout << line;
   std::vector<synth::ComponentModes> comps;
-  for (const std::string& n : names)
-    comps.push_back(db.readComponent(n));
+  for (const std::string& n : names) comps.push_back(db.readComponent(n));
   for (const synth::ComponentModes& c : comps) {
     std::snprintf(line, sizeof line, "%-20s %-12s %9s %8zu %6ld %14.6g %14.6g\n", c.name.c_str(),
                   std::string(synth::toString(c.boundary)).c_str(),
@@ -50,6 +49,7 @@ int runInspect(const std::vector<std::string>& args) {
     if (c.sturmCount) std::cout << ", Sturm count " << *c.sturmCount;
     std::cout << "\n";
     printModeTable(std::cout, c);
+    printComplexModeTable(std::cout, c);
     printStoredParticipation(std::cout, c);
   }
   return 0;

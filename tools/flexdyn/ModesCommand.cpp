@@ -1,17 +1,23 @@
 // flexdyn modes DECK --out DB.h5 --component NAME [...]: real modes of a deck into the modal
 // database (DESIGN.md "CLI"); --export-matrices writes the a-set K, M, K_G as Matrix Market.
+#include "AtomicOutput.hpp"
 #include "MatrixExport.hpp"
 #include "ModeTable.hpp"
 #include "Options.hpp"
+#include "SpinArguments.hpp"
 
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckReader.hpp"
 #include "synth/ComponentModeBuilder.hpp"
 #include "synth/ModalDatabase.hpp"
+#include "synth/SpinningSystem.hpp"
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <numbers>
 #include <sstream>
 
 namespace flexdyn::cli {
@@ -50,6 +56,67 @@ std::pair<double, double> parseBand(const std::string& text) {
   return {f1, f2};
 }
 
+bool spinRequested(const po::variables_map& vm) {
+  return vm.count("rforce") || vm.count("spin-rate") || vm.count("spin-rates");
+}
+
+/// The spin the options ask for (axis and point from RFORCE or from the command line).
+synth::SpinOptions spinOptions(const po::variables_map& vm, const fem::Model& model,
+                               const std::string& timeUnit) {
+  synth::SpinOptions o;
+  o.coriolis = !vm.count("no-coriolis");
+  o.softening = !vm.count("no-softening");
+  o.stiffening = !vm.count("no-stiffening");
+  if (vm.count("rforce")) {
+    for (const char* k : {"spin-rate", "spin-axis", "spin-point"})
+      if (vm.count(k)) throw UsageError{std::string("give --rforce or --") + k + ", not both"};
+    o.spin = fem::spinFromRforce(model, vm["rforce"].as<int>());
+    return o;
+  }
+  if (!vm.count("spin-axis")) throw UsageError{"--spin-rate and --spin-rates need --spin-axis"};
+  const Eigen::Vector3d axis = parseVector3("--spin-axis", vm["spin-axis"].as<std::string>(), true);
+  if (vm.count("spin-point"))
+    o.spin.point = parseVector3("--spin-point", vm["spin-point"].as<std::string>(), false);
+  const double rate =
+      vm.count("spin-rate")
+          ? parseSpinRate("--spin-rate", vm["spin-rate"].as<std::string>(), timeUnit)
+          : 0.0;
+  o.spin.omega = rate * axis;
+  if (!vm.count("spin-rate")) o.spin.omega = axis; // direction only: the rates come from the list
+  return o;
+}
+
+/// frequency-against-spin table: spin rate (rad per time unit and rpm), then one column a pair.
+void writeCampbellCsv(const std::filesystem::path& file, const synth::CampbellTable& t,
+                      const std::string& timeUnit) {
+  writeAtomically(file, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp);
+    out << "spin_rate_rad_per_" << timeUnit << (timeUnit == "s" ? ",spin_rate_rpm" : "");
+    for (Eigen::Index j = 0; j < t.frequencyHz.cols(); ++j)
+      out << ",pair_" << j + 1 << (timeUnit == "s" ? "_hz" : "_per_" + timeUnit);
+    out << '\n' << std::setprecision(10);
+    for (Eigen::Index r = 0; r < t.spinRates.size(); ++r) {
+      out << t.spinRates[r];
+      if (timeUnit == "s") out << ',' << t.spinRates[r] * 60 / (2 * std::numbers::pi);
+      for (Eigen::Index j = 0; j < t.frequencyHz.cols(); ++j) out << ',' << t.frequencyHz(r, j);
+      out << '\n';
+    }
+    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot write");
+  });
+}
+
+/// What the complex-mode solve did (the pairs themselves: printComplexModeTable).
+void printComplexSolve(std::ostream& out, const synth::ComplexModes& x,
+                       const synth::ComplexModeReport& rep) {
+  if (x.stiffening)
+    out << "centrifugal preloads: tension up to " << rep.maxTension << ", compression up to "
+        << rep.maxCompression << '\n';
+  out << "complex modes: " << rep.solve.operatorApplications << " solves, "
+      << rep.solve.factorizations << " factorisations, max backward error "
+      << (rep.solve.backwardErrors.size() ? rep.solve.backwardErrors.maxCoeff() : 0.0) << ", "
+      << rep.solve.seconds << " s\n";
+}
+
 } // namespace
 
 int runModes(const std::vector<std::string>& args) {
@@ -67,6 +134,18 @@ int runModes(const std::vector<std::string>& args) {
       "damping", po::value<double>()->default_value(0.0), "structural damping g of every mode")(
       "units", po::value<std::string>(),
       "\"length=ft mass=slug time=s force=lbf\" (default: the deck's units comment)")(
+      "rforce", po::value<int>(), "spin as the deck's RFORCE set SID (complex modes)")(
+      "spin-rate", po::value<std::string>(),
+      "spin rate W[rpm|rad/s|Hz] (bare: rad per the deck's time unit; complex modes)")(
+      "spin-axis", po::value<std::string>(), "spin axis X,Y,Z in basic")(
+      "spin-point", po::value<std::string>(), "a point X,Y,Z on the spin axis (default 0,0,0)")(
+      "spin-rates", po::value<std::string>(),
+      "W1,W2,..[unit]: frequencies against spin (Campbell table; complex modes at the last)")(
+      "campbell-csv", po::value<std::string>(),
+      "the Campbell table's CSV (default: <out>_<component>_campbell.csv)")(
+      "no-coriolis", "leave out the Coriolis matrix G")(
+      "no-softening", "leave out the centrifugal softening -Omega^2 M_c")(
+      "no-stiffening", "leave out the centrifugal stiffening K_G (the report's Gupta model)")(
       "export-matrices", po::value<std::string>(),
       "also write the a-set K, M, K_G (Matrix Market) and dofs.csv into this new directory")(
       "quiet,q", "no progress on stderr");
@@ -124,6 +203,35 @@ int runModes(const std::vector<std::string>& args) {
   }();
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
 
+  synth::ComplexModeReport spinReport;
+  if (spinRequested(vm)) {
+    synth::SpinOptions so = spinOptions(vm, model, c.units.time);
+    if (c.boundary == synth::Boundary::FreeFree)
+      throw synth::ModeExtractionError(
+          model.source + ": complex modes of a free-free component are not available: a free "
+                         "body spinning has no vibration modes of its rigid motions in the "
+                         "rotating frame; clamp the interface (--interface GRID) or constrain it");
+    const eig::ModeRequest request = synth::modeRequest(model, o);
+    if (request.kind == eig::ModeRequest::Kind::Band)
+      throw UsageError{"--band is not available for complex modes: give --nmodes or --fmax"};
+    try {
+      if (vm.count("spin-rates")) {
+        const std::vector<double> list =
+            parseSpinRates("--spin-rates", vm["spin-rates"].as<std::string>(), c.units.time);
+        const Eigen::VectorXd rates =
+            Eigen::Map<const Eigen::VectorXd>(list.data(), static_cast<Eigen::Index>(list.size()));
+        c.campbell = synth::campbellTable(model, g, a, so, rates, request, o.progress);
+        if (!vm.count("spin-rate") && !vm.count("rforce"))         // the modes at the last rate
+          so.spin.omega = rates[rates.size() - 1] * so.spin.omega; // omega holds the unit axis
+      }
+      c.complexModes =
+          synth::extractComplexModes(model, g, a, so, request, o.damping, o.progress, &spinReport);
+    } catch (const synth::ModeExtractionError& e) { // name the deck
+      throw synth::ModeExtractionError(model.source + ": " + e.what());
+    }
+    c.spinRate = c.complexModes->spinRate;
+  }
+
   const std::filesystem::path out = vm["out"].as<std::string>();
   const bool existed = std::filesystem::exists(out);
   try {
@@ -153,6 +261,17 @@ int runModes(const std::vector<std::string>& args) {
             << " error " << report.maxBackwardError << "; " << report.solve.factorizations
             << " factorisations, " << report.solve.seconds << " s\n";
   printModeTable(std::cout, c);
+  if (c.complexModes) printComplexSolve(std::cout, *c.complexModes, spinReport);
+  printComplexModeTable(std::cout, c);
+  if (c.campbell) {
+    const std::filesystem::path csv =
+        vm.count("campbell-csv")
+            ? std::filesystem::path(vm["campbell-csv"].as<std::string>())
+            : out.parent_path() / (out.stem().string() + "_" + c.name + "_campbell.csv");
+    writeCampbellCsv(csv, *c.campbell, c.units.time);
+    std::cout << "Campbell table (" << c.campbell->spinRates.size() << " spin rates) -> "
+              << csv.string() << '\n';
+  }
   return 0;
 }
 

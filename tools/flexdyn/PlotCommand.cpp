@@ -8,16 +8,22 @@
 //   hinges    /states/... whose name has "hinge" or "theta"
 //   modes     /states/... whose name has "mode", "modal" or "xi"
 //   --datasets /a,/b   any [nt] or [nt,k] dataset; /a[i] one column, /a[i,j] a [nt,m,n] slice
+//   campbell  a modal database's campbell/ tables: frequency against spin rate, with the
+//             1x and 2x spin lines (flexdyn modes --spin-rates)
 #include "AtomicOutput.hpp"
 #include "Gnuplot.hpp"
 #include "Options.hpp"
 
 #include "solve/ResultsReader.hpp"
+#include "synth/ModalDatabase.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <deque>
 #include <iostream>
 #include <map>
+#include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -258,6 +264,87 @@ std::vector<std::string> splitList(const std::string& s) {
   return items;
 }
 
+/// Writes every figure into `outDir` (created; removed again if this run created it and a plot
+/// fails) in the chosen formats.
+int renderFigures(const std::vector<Named>& figures, const std::string& outDir,
+                  const std::string& format, const fs::path& gnuplot) {
+  const fs::path out = outDir;
+  std::error_code ec;
+  const bool created = fs::create_directories(out, ec);
+  if (ec) throw std::runtime_error(out.string() + ": cannot create directory: " + ec.message());
+  // A directory this run created is removed again if a plot fails (it holds only our files).
+  struct RemoveOnFailure {
+    fs::path dir;
+    bool armed;
+    ~RemoveOnFailure() {
+      std::error_code e;
+      if (armed) fs::remove_all(dir, e);
+    }
+  } guard{out, created};
+  const WorkDirectory work;
+  std::vector<std::pair<PlotFormat, std::string>> formats;
+  if (format != "svg") formats.push_back({PlotFormat::Png, ".png"});
+  if (format != "png") formats.push_back({PlotFormat::Svg, ".svg"});
+  size_t written = 0;
+  for (const Named& f : figures)
+    for (const auto& [fmt, ext] : formats) {
+      writeAtomically(out / (f.stem + ext), [&](const fs::path& tmp) {
+        renderPlot(f.plot, fmt, tmp, gnuplot, work.path(), f.stem);
+      });
+      ++written;
+    }
+  guard.armed = false;
+  std::cerr << "flexdyn plot: wrote " << written << " files into " << out.string() << '\n';
+  return 0;
+}
+
+/// Campbell diagrams of a modal database: x axis and curves stored in `xs` / the figures.
+struct CampbellFigures {
+  std::deque<std::vector<double>> xs;
+  std::vector<Named> figures;
+};
+
+void campbellFigures(const std::string& path, const std::optional<std::string>& component,
+                     CampbellFigures& out) {
+  const synth::ModalDatabase db = synth::ModalDatabase::open(path);
+  const bool seconds = db.units().time == "s";
+  std::vector<std::string> names = db.listComponents();
+  if (component) {
+    if (!db.hasComponent(*component))
+      throw std::runtime_error(path + ": no component '" + *component + "'");
+    names = {*component};
+  }
+  for (const std::string& name : names) {
+    const synth::ComponentModes c = db.readComponent(name);
+    if (!c.campbell) continue;
+    const synth::CampbellTable& t = *c.campbell;
+    const double toX = seconds ? 60 / (2 * std::numbers::pi) : 1.0; // rpm, or rad per time
+    std::vector<double>& x = out.xs.emplace_back();
+    for (Eigen::Index r = 0; r < t.spinRates.size(); ++r) x.push_back(t.spinRates[r] * toX);
+    Named f;
+    f.stem = fileStem(name) + "_campbell";
+    f.plot.title = name + ": Campbell diagram (flexdyn modes --spin-rates)";
+    f.plot.xlabel = seconds ? "spin rate [rpm]" : "spin rate [rad/" + db.units().time + "]";
+    f.plot.ylabel = seconds ? "frequency [Hz]" : "frequency [1/" + db.units().time + "]";
+    f.plot.x = &x;
+    for (Eigen::Index j = 0; j < t.frequencyHz.cols(); ++j) {
+      PlotCurve curve{"pair " + std::to_string(j + 1), {}};
+      for (Eigen::Index r = 0; r < t.spinRates.size(); ++r) curve.y.push_back(t.frequencyHz(r, j));
+      f.plot.curves.push_back(std::move(curve));
+    }
+    for (int k : {1, 2}) { // engine-order lines f = k Omega / 2 pi
+      PlotCurve line{std::to_string(k) + "x spin", {}};
+      for (Eigen::Index r = 0; r < t.spinRates.size(); ++r)
+        line.y.push_back(k * t.spinRates[r] / (2 * std::numbers::pi));
+      f.plot.curves.push_back(std::move(line));
+    }
+    out.figures.push_back(std::move(f));
+  }
+  if (out.figures.empty())
+    throw std::runtime_error(path + ": no Campbell table (write one with flexdyn modes "
+                                    "--spin-rates)");
+}
+
 } // namespace
 
 int runPlot(const std::vector<std::string>& args) {
@@ -265,7 +352,9 @@ int runPlot(const std::vector<std::string>& args) {
   desc.add_options()("results", po::value<std::string>()->required(), "results file (HDF5)")(
       "out", po::value<std::string>()->required(), "directory for the plots (created)")(
       "what", po::value<std::string>(),
-      "loads | attitude | hinges | modes | all (default: all, or none with --datasets)")(
+      "loads | attitude | hinges | modes | all (default: all, or none with --datasets); "
+      "campbell for a modal database")("component", po::value<std::string>(),
+                                       "campbell: only this component")(
       "datasets", po::value<std::string>(),
       "comma-separated datasets against /time: /a ([nt] or [nt,k]), /a[i], /a[i,j]")(
       "format", po::value<std::string>()->default_value("both"), "png | svg | both");
@@ -273,7 +362,8 @@ int runPlot(const std::vector<std::string>& args) {
   pos.add("results", 1);
   po::variables_map vm;
   if (!parseOptions("flexdyn plot RESULTS.h5 [--what loads|attitude|hinges|modes|all] "
-                    "[--datasets /a,/b] --out DIR [--format png|svg|both]",
+                    "[--datasets /a,/b] --out DIR [--format png|svg|both]\n"
+                    "       flexdyn plot DB.h5 --what campbell [--component NAME] --out DIR",
                     desc, pos, args, vm))
     return 0;
 
@@ -286,11 +376,22 @@ int runPlot(const std::vector<std::string>& args) {
       {"attitude", {"attitude", "quaternion", "euler", "rate"}},
       {"hinges", {"hinge", "theta"}},
       {"modes", {"mode", "modal", "xi"}}};
-  if (!what.empty() && what != "all" && what != "loads" && !kStateKeys.count(what))
-    throw UsageError{"--what must be loads, attitude, hinges, modes or all, not '" + what + "'"};
+  if (!what.empty() && what != "all" && what != "loads" && what != "campbell" &&
+      !kStateKeys.count(what))
+    throw UsageError{"--what must be loads, attitude, hinges, modes, all or campbell, not '" +
+                     what + "'"};
+  if (what == "campbell" && vm.count("datasets"))
+    throw UsageError{"--datasets plots a results file, not a Campbell table"};
 
   // Everything is read and checked before gnuplot runs or the directory is created.
   const fs::path gnuplot = findGnuplot();
+  CampbellFigures campbell;
+  if (what == "campbell") {
+    std::optional<std::string> component;
+    if (vm.count("component")) component = vm["component"].as<std::string>();
+    campbellFigures(vm["results"].as<std::string>(), component, campbell);
+    return renderFigures(campbell.figures, vm["out"].as<std::string>(), format, gnuplot);
+  }
   const solve::ResultsReader reader(vm["results"].as<std::string>());
   PlotBuilder b(reader);
   const std::string file = reader.file().string();
@@ -317,34 +418,7 @@ int runPlot(const std::vector<std::string>& args) {
     throw std::runtime_error(file + ": nothing to plot (no /loads or /states histories; name "
                                     "datasets with --datasets)");
 
-  const fs::path out = vm["out"].as<std::string>();
-  std::error_code ec;
-  const bool created = fs::create_directories(out, ec);
-  if (ec) throw std::runtime_error(out.string() + ": cannot create directory: " + ec.message());
-  // A directory this run created is removed again if a plot fails (it holds only our files).
-  struct RemoveOnFailure {
-    fs::path dir;
-    bool armed;
-    ~RemoveOnFailure() {
-      std::error_code e;
-      if (armed) fs::remove_all(dir, e);
-    }
-  } guard{out, created};
-  const WorkDirectory work;
-  std::vector<std::pair<PlotFormat, std::string>> formats;
-  if (format != "svg") formats.push_back({PlotFormat::Png, ".png"});
-  if (format != "png") formats.push_back({PlotFormat::Svg, ".svg"});
-  size_t written = 0;
-  for (const Named& f : b.figures)
-    for (const auto& [fmt, ext] : formats) {
-      writeAtomically(out / (f.stem + ext), [&](const fs::path& tmp) {
-        renderPlot(f.plot, fmt, tmp, gnuplot, work.path(), f.stem);
-      });
-      ++written;
-    }
-  guard.armed = false;
-  std::cerr << "flexdyn plot: wrote " << written << " files into " << out.string() << '\n';
-  return 0;
+  return renderFigures(b.figures, vm["out"].as<std::string>(), format, gnuplot);
 }
 
 } // namespace flexdyn::cli
