@@ -83,6 +83,30 @@ ComponentModes makeComponent(const std::string& name, int nNodes, int nModes, un
   p.mpf = p.effectiveMass / c.rigid.mass;
   c.participation = p;
   c.selection = Selection{{0, nModes - 1}, "mpf", 0.9, 0.93};
+  ComplexModes x;
+  x.spinRate = 0.25;
+  x.spinAxis = Eigen::Vector3d(1, 2, 2) / 3;
+  x.spinPoint << 0.5, -1, 2;
+  x.stiffening = false;
+  x.frequencyHz.resize(nModes);
+  for (int k = 0; k < nModes; ++k)
+    x.frequencyHz[k] = 0.4 * (k + 1) + 0.1 * u(rng);
+  x.eigenvalues.resize(nModes, 2);
+  x.eigenvalues.col(0) = Eigen::VectorXd::NullaryExpr(nModes, [&] { return 1e-12 * u(rng); });
+  x.eigenvalues.col(1) = 2 * M_PI * x.frequencyHz;
+  x.shapes = Eigen::MatrixXcd::NullaryExpr(n, nModes, [&] { return std::complex(u(rng), u(rng)); });
+  x.leftShapes = x.shapes.conjugate();
+  x.damping = Eigen::VectorXd::Constant(nModes, 0.01);
+  x.signature.assign(static_cast<std::size_t>(nModes), 1);
+  x.signature.back() = -1;
+  x.sturmCount = nModes;
+  x.sturmFrequencyHz = x.frequencyHz[nModes - 1] * 1.000001;
+  c.complexModes = x;
+  CampbellTable t;
+  t.spinRates = Eigen::Vector3d(0, 0.1, 0.25);
+  t.frequencyHz = Eigen::MatrixXd::NullaryExpr(3, nModes, [&] { return 1 + u(rng); });
+  t.frequencyHz(2, nModes - 1) = std::nan(""); // a pair not computed at that rate
+  c.campbell = t;
   c.provenance.creator = "flexdyn test";
   return c;
 }
@@ -123,6 +147,34 @@ void expectSame(const ComponentModes& a, const ComponentModes& b) {
     EXPECT_EQ(a.selection->criterion, b.selection->criterion);
     EXPECT_EQ(a.selection->target, b.selection->target);
     EXPECT_EQ(a.selection->achieved, b.selection->achieved);
+  }
+  ASSERT_EQ(a.complexModes.has_value(), b.complexModes.has_value());
+  if (a.complexModes) {
+    const ComplexModes &x = *a.complexModes, &y = *b.complexModes;
+    EXPECT_EQ(x.spinRate, y.spinRate);
+    EXPECT_EQ(x.spinAxis, y.spinAxis);
+    EXPECT_EQ(x.spinPoint, y.spinPoint);
+    EXPECT_EQ(x.coriolis, y.coriolis);
+    EXPECT_EQ(x.softening, y.softening);
+    EXPECT_EQ(x.stiffening, y.stiffening);
+    EXPECT_EQ(x.frequencyHz, y.frequencyHz);
+    EXPECT_EQ(x.eigenvalues, y.eigenvalues);
+    EXPECT_EQ(x.shapes, y.shapes);
+    EXPECT_EQ(x.leftShapes, y.leftShapes);
+    EXPECT_EQ(x.damping, y.damping);
+    EXPECT_EQ(x.signature, y.signature);
+    EXPECT_EQ(x.sturmCount, y.sturmCount);
+    EXPECT_EQ(x.sturmFrequencyHz, y.sturmFrequencyHz);
+  }
+  ASSERT_EQ(a.campbell.has_value(), b.campbell.has_value());
+  if (a.campbell) {
+    EXPECT_EQ(a.campbell->spinRates, b.campbell->spinRates);
+    ASSERT_EQ(a.campbell->frequencyHz.rows(), b.campbell->frequencyHz.rows());
+    ASSERT_EQ(a.campbell->frequencyHz.cols(), b.campbell->frequencyHz.cols());
+    for (Eigen::Index i = 0; i < a.campbell->frequencyHz.size(); ++i) // NaN == NaN here
+      EXPECT_TRUE(a.campbell->frequencyHz(i) == b.campbell->frequencyHz(i) ||
+                  (std::isnan(a.campbell->frequencyHz(i)) &&
+                   std::isnan(b.campbell->frequencyHz(i))));
   }
   EXPECT_EQ(a.provenance.creator, b.provenance.creator);
 }
@@ -192,6 +244,8 @@ TEST_F(ModalDatabaseTest, RoundTripWithoutOptionalGroups) {
   c.participation.reset();
   c.selection.reset();
   c.sturmCount.reset();
+  c.complexModes.reset();
+  c.campbell.reset();
   c.rigidBodyModes = 2;
   c.frequencyHz.head(2).setZero();
   db.writeComponent(c);
@@ -283,6 +337,15 @@ TEST_F(ModalDatabaseTest, InvalidComponentLeavesTheFileByteIdentical) {
   EXPECT_THROW(db.writeComponent(badSelection), ComponentError);
   ComponentModes badName = makeComponent("../boom", 3, 4, 14);
   EXPECT_THROW(db.writeComponent(badName), ComponentError);
+  ComponentModes complexNan = makeComponent("boom", 3, 4, 15);
+  complexNan.complexModes->shapes(1, 2).imag(std::nan(""));
+  EXPECT_THROW(db.writeComponent(complexNan), ComponentError);
+  ComponentModes badAxis = makeComponent("boom", 3, 4, 16);
+  badAxis.complexModes->spinAxis *= 2;
+  EXPECT_THROW(db.writeComponent(badAxis), ComponentError);
+  ComponentModes badSignature = makeComponent("boom", 3, 4, 17);
+  badSignature.complexModes->signature[0] = 0;
+  EXPECT_THROW(db.writeComponent(badSignature), ComponentError);
 
   EXPECT_EQ(readBytes(file_), before);
   EXPECT_EQ(listing(dir_), names);
@@ -486,6 +549,14 @@ TEST_F(ModalDatabaseTest, H5pyReadsTheFileFromTheSchemaAlone) {
   EXPECT_EQ(out["array.units.modes/frequency_hz"], S{"Hz"});
   EXPECT_EQ(out["array.units.modes/generalized_mass"], S{"slug*shape^2"});
   EXPECT_EQ(out["array.units.rigid/inertia"], S{"slug*ft^2"});
+  const ComplexModes& x = *a.complexModes;
+  EXPECT_EQ(toDoubles(out["array.complex_spin"]),
+            (std::vector<double>{x.spinRate, x.spinAxis.x(), x.spinAxis.y(), x.spinAxis.z()}));
+  EXPECT_EQ(out["array.complex_effects"], (S{"1", "1", "0"}));
+  EXPECT_EQ(toDoubles(out["array.complex_frequency_hz"]), rowMajor(x.frequencyHz));
+  EXPECT_EQ(toDoubles(out["array.complex_shapes_imag"]), rowMajor(x.shapes.imag()));
+  EXPECT_EQ(out["array.complex_signature"], (S{"1", "1", "1", "-1"}));
+  EXPECT_EQ(out["array.campbell_dims"], (S{"3", "4"}));
 }
 
 // --- rigid-body properties -------------------------------------------------------------

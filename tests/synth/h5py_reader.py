@@ -94,6 +94,18 @@ def main(path):
                     a = g["participation/" + key][:]
                     assert a.shape[0] == len(freq), (key, a.shape)
                     out(p + key, nums(a))
+            if "complex_modes" in g:
+                x = g["complex_modes"]
+                right = x["shapes_real"][:] + 1j * x["shapes_imag"][:]
+                assert right.shape == (len(dofs), len(x["frequency_hz"])), right.shape
+                out(p + "complex_spin", nums(x.attrs["spin_rate"]) + nums(x["spin_axis"][:]))
+                out(p + "complex_effects",
+                    [str(int(x.attrs[k])) for k in ("coriolis", "softening", "stiffening")])
+                out(p + "complex_frequency_hz", nums(x["frequency_hz"][:]))
+                out(p + "complex_shapes_imag", nums(right.imag))
+                out(p + "complex_signature", ints(x["signature"][:]))
+            if "campbell" in g:
+                out(p + "campbell_dims", ints(g["campbell/frequency_hz"].shape))
             if "selection" in g:
                 sel = g["selection/modes"]
                 out(p + "selection", ints(sel[:]))
