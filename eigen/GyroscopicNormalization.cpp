@@ -1,0 +1,158 @@
+// finishGyroscopicModes: refinement and normalisation of gyroscopic modes (eq. 17–20).
+#include "eigen/GyroscopicModeSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace flexdyn::eig {
+
+namespace {
+
+using C = std::complex<double>;
+using SpMat = Eigen::SparseMatrix<double>;
+using Index = Eigen::Index;
+
+double oneNorm(const SpMat& A) {
+  double n = 0.0;
+  for (Index j = 0; j < A.outerSize(); ++j) {
+    double c = 0.0;
+    for (SpMat::InnerIterator it(A, j); it; ++it) c += std::abs(it.value());
+    n = std::max(n, c);
+  }
+  return n;
+}
+
+struct Forms {
+  const SpMat &K, &G, &M;
+  double nK, nG, nM;
+  Eigen::VectorXcd Q(C s, const Eigen::VectorXcd& x) const {
+    return (s * s) * (M * x) + s * (G * x) + K * x;
+  }
+  double backward(C s, const Eigen::VectorXcd& x) const {
+    const double a = std::abs(s);
+    return Q(s, x).norm() / ((nK + a * nG + a * a * nM) * x.norm());
+  }
+  /// Root of m s² + (xᴴGx) s + k = 0 nearest s0 (quadratic Rayleigh quotient; for a Hermitian
+  /// H(ω) it is stationary: error O(‖δx‖²)).
+  C rayleigh(C s0, const Eigen::VectorXcd& x) const {
+    const double m = x.dot(M * x).real(), k = x.dot(K * x).real();
+    const C g = x.dot(G * x); // purely imaginary (G real skew)
+    if (!(std::abs(m) > 0.0)) return s0;
+    const C d = std::sqrt(g * g - 4.0 * m * k);
+    const C r1 = (-g + d) / (2.0 * m), r2 = (-g - d) / (2.0 * m);
+    return std::abs(r1 - s0) <= std::abs(r2 - s0) ? r1 : r2;
+  }
+  /// D-form of eq. 17 for s = iω: −i φ_aᴴ D φ_b = a ᴴ(2ωM − iG) b, φ = [iωx; x].
+  C dForm(double w, const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) const {
+    return a.dot((2.0 * w) * (M * b) - C(0, 1) * (G * b));
+  }
+};
+
+} // namespace
+
+void finishGyroscopicModes(const SpMat& K, const SpMat& G, const SpMat& M,
+                           std::vector<GyroscopicCandidate> candidates, GyroscopicModeResult& out,
+                           double clusterTolerance, double realPartTolerance) {
+  const Forms f{K, G, M, oneNorm(K), oneNorm(G), oneNorm(M)};
+  const Index n = K.rows();
+  // 1. Keep one per conjugate pair (Im s > 0, or a positive real s); refine s.
+  std::vector<GyroscopicCandidate> c;
+  for (auto& cand : candidates) {
+    if (cand.x.size() != n || !(cand.x.norm() > 0.0) || !std::isfinite(cand.x.norm())) continue;
+    cand.x.normalize();
+    const bool real = std::abs(cand.s.imag()) <= realPartTolerance * std::abs(cand.s);
+    if (real) cand.s = cand.s.real();
+    if (real ? cand.s.real() <= 0.0 : cand.s.imag() < 0.0) continue;
+    const C r = f.rayleigh(cand.s, cand.x);
+    if (f.backward(r, cand.x) <= f.backward(cand.s, cand.x)) cand.s = r;
+    c.push_back(std::move(cand));
+  }
+  std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) {
+    return a.s.imag() != b.s.imag() ? a.s.imag() < b.s.imag() : a.s.real() < b.s.real();
+  });
+  // 2. Clusters of (nearly) the same s: modified Gram–Schmidt in the D-form (twice), which
+  // drops duplicates (from different runs) and makes repeated-frequency vectors D-orthogonal.
+  std::vector<GyroscopicCandidate> kept;
+  for (std::size_t i = 0; i < c.size();) {
+    std::size_t j = i + 1;
+    while (j < c.size() && std::abs(c[j].s - c[j - 1].s) <= clusterTolerance * std::abs(c[j].s))
+      ++j;
+    const bool conservative =
+        std::abs(c[i].s.real()) <= realPartTolerance * std::abs(c[i].s) && c[i].s.imag() > 0.0;
+    const std::size_t first = kept.size();
+    for (std::size_t q = i; q < j; ++q) {
+      GyroscopicCandidate cand = std::move(c[q]);
+      const double w = cand.s.imag();
+      if (conservative) {
+        const double h0 = std::abs(f.dForm(w, cand.x, cand.x));
+        if (!(h0 > 0.0)) continue;
+        cand.x /= std::sqrt(h0);
+        for (int pass = 0; pass < 2; ++pass)
+          for (std::size_t p = first; p < kept.size(); ++p) {
+            const C hpp = f.dForm(w, kept[p].x, kept[p].x);
+            cand.x -= (f.dForm(w, kept[p].x, cand.x) / hpp) * kept[p].x;
+          }
+        if (!(std::abs(f.dForm(w, cand.x, cand.x)) > 1e-4)) continue; // in the span: a copy
+        cand.x.normalize();
+        const C r = f.rayleigh(cand.s, cand.x);
+        if (f.backward(r, cand.x) <= f.backward(cand.s, cand.x)) cand.s = r;
+      } else {
+        bool copy = false;
+        for (std::size_t p = first; p < kept.size(); ++p)
+          copy = copy || std::abs(kept[p].x.dot(cand.x)) > 0.99;
+        if (copy) continue;
+      }
+      kept.push_back(std::move(cand));
+    }
+    i = j;
+  }
+  // 3. Normalise (eq. 17–20), phase, left vectors, signature, backward error.
+  const Index k = static_cast<Index>(kept.size());
+  out.omega.resize(k);
+  out.frequenciesHz.resize(k);
+  out.eigenvalues.resize(k);
+  out.shapes.resize(n, k);
+  out.leftShapes.resize(n, k);
+  out.backwardErrors.resize(k);
+  out.signature.resize(k);
+  out.negativeSignatureCount = 0;
+  out.unstableCount = 0;
+  for (Index q = 0; q < k; ++q) {
+    GyroscopicCandidate& m = kept[q];
+    const C s = m.s;
+    const bool conservative = std::abs(s.real()) <= realPartTolerance * std::abs(s);
+    Eigen::VectorXcd x = m.x;
+    int sig = 0;
+    if (conservative) {
+      // φᴴDφ = i(ω² xᴴMx + xᴴKx)/ω (eq. 17, φ = [iωx; x]): scale to ±i.
+      const double w = s.imag();
+      const double cq = (w * w * x.dot(M * x).real() + x.dot(K * x).real()) / w;
+      sig = cq >= 0.0 ? 1 : -1;
+      if (std::abs(cq) > 0.0) x /= std::sqrt(std::abs(cq));
+    } else {
+      ++out.unstableCount;
+    }
+    Index imax = 0;
+    x.cwiseAbs().maxCoeff(&imax);
+    x *= std::conj(x(imax)) / std::abs(x(imax)); // largest component real positive
+    x(imax) = std::abs(x(imax));
+    Eigen::VectorXcd y = x.conjugate(); // s = iω: Q(−s) = Q(s̄), left = x̄
+    if (!conservative && m.partner.size() == n) {
+      // yᵀQ(s) = 0 ⇔ Q(−s) y = 0: the right vector at −s; paired ψᵀDφ = 2s yᵀMx + yᵀGx = i.
+      y = m.partner;
+      const C p = 2.0 * s * y.conjugate().dot(M * x) + y.conjugate().dot(G * x);
+      if (std::abs(p) > 0.0) y *= C(0, 1) / p;
+    }
+    if (sig < 0) ++out.negativeSignatureCount;
+    out.omega(q) = std::max(0.0, s.imag());
+    out.frequenciesHz(q) = out.omega(q) / (2.0 * std::numbers::pi);
+    out.eigenvalues(q) = s;
+    out.shapes.col(q) = x;
+    out.leftShapes.col(q) = y;
+    out.backwardErrors(q) = f.backward(s, x);
+    out.signature(q) = sig;
+  }
+}
+
+} // namespace flexdyn::eig
