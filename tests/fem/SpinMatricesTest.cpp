@@ -172,7 +172,8 @@ TEST(SpinMatrices, RodAndStringTermsFollowTheAssembledMass) {
 
 // Coupled CBAR/CBEAM: int mu N^T N ds of the spin terms' quadrature equals beamMatrices'
 // consistent mass less its torsion block rho (I1+I2) L/6 [2 1; 1 2] (x) e e^T; lumped equals
-// the lumped beam mass; Linear equals the coupled rod mass.
+// the lumped beam mass; Linear equals the coupled rod mass. On rigid translations the beam's
+// spin terms are those of its total mass at its midpoint.
 TEST(SpinInertia, QuadratureMassIsTheElementMass) {
   const Vec3 xa(0.3, -0.2, 1.1), xb(1.4, 0.9, 0.2), v(0.2, 1.0, 0.3);
   const BeamSection s{7e10, 2.6e10, 0.02, 3e-5, 5e-5, 4e-5, 57.0, 0.8, 0.7};
@@ -191,6 +192,18 @@ TEST(SpinInertia, QuadratureMassIsTheElementMass) {
   const MatrixXd lumped = beamMatrices(xa, xb, v, s, MassFormulation::Lumped, 0.0).mass;
   EXPECT_LT(relative(lineTranslationalMass(xa, xb, 57.0, LineInterpolation::Lumped), lumped),
             1e-15);
+
+  // A rigid translation a of the beam moves every section by a (Hermite reproduces it), so the
+  // beam's terms on translations are those of its total mass mu L at its midpoint (eq. 40 form).
+  const Vec3 omega(0.3, -1.1, 0.6), p(0.2, 0.5, -0.4);
+  const SpinTerms t = lineSpinTerms(xa, xb, 57.0, LineInterpolation::Beam, omega, p);
+  Eigen::Matrix<double, 12, 3> D = Eigen::Matrix<double, 12, 3>::Zero();
+  D.topRows<3>() = D.middleRows<3>(6, 3) = Mat3::Identity();
+  const Mat3 W = skew(omega);
+  const double mass = 57.0 * L;
+  EXPECT_LT(relative(D.transpose() * t.G * D, 2 * mass * W), 1e-14);
+  EXPECT_LT(relative(D.transpose() * t.Kc * D, mass * W * W), 1e-14);
+  EXPECT_LT(relative(D.transpose() * t.load, -mass * W * W * (0.5 * (xa + xb) - p)), 1e-14);
   const RodSection r{1.0, 0.0, 57.0};
   const MatrixXd rod = rodMatrices(xa, xb, r, MassFormulation::Coupled, 0.0).mass;
   EXPECT_LT(relative(lineTranslationalMass(xa, xb, 57.0, LineInterpolation::Linear), rod), 1e-15);
