@@ -39,10 +39,14 @@ GyroscopicModeResult denseGyroscopicModes(const Eigen::MatrixXd& K, const Eigen:
   const Eigen::MatrixXd Mr = T.transpose() * M * T, Gr = T.transpose() * G * T,
                         Kr = T.transpose() * K * T;
   const Eigen::LLT<Eigen::MatrixXd> mr(Mr);
-  // Standard form: [x; s x]' = [[0, I], [−Mr⁻¹Kr, −Mr⁻¹Gr]] [x; s x].
+  // Balanced standard form: [x; s x/c]' = [[0, c I], [−Mr⁻¹Kr/c, −Mr⁻¹Gr]] [x; s x/c],
+  // c = ‖Mr⁻¹Kr‖₁^½ (keeps ‖A‖ at the ω scale instead of ω²).
+  const Eigen::MatrixXd MK = mr.solve(Kr);
+  double scale = std::sqrt(MK.cwiseAbs().colwise().sum().maxCoeff());
+  if (!(scale > 0.0)) scale = 1.0;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * r, 2 * r);
-  A.topRightCorner(r, r).setIdentity();
-  A.bottomLeftCorner(r, r) = -mr.solve(Kr);
+  A.topRightCorner(r, r) = scale * Eigen::MatrixXd::Identity(r, r);
+  A.bottomLeftCorner(r, r) = -MK / scale;
   A.bottomRightCorner(r, r) = -mr.solve(Gr);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   const Eigen::VectorXcd lam = es.eigenvalues();

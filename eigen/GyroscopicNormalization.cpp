@@ -68,6 +68,67 @@ void finishGyroscopicModes(const SpMat& K, const SpMat& G, const SpMat& M,
     if (f.backward(r, cand.x) <= f.backward(cand.s, cand.x)) cand.s = r;
     c.push_back(std::move(cand));
   }
+  // 1b. Rayleigh–Ritz on the span of the oscillatory candidates: the projected gyroscopic
+  // problem (Vᴴ K V, Vᴴ G V, Vᴴ M V) removes the error components along the other modes found.
+  {
+    std::vector<std::size_t> idx;
+    for (std::size_t j = 0; j < c.size(); ++j)
+      if (std::abs(c[j].s.real()) <= realPartTolerance * std::abs(c[j].s)) idx.push_back(j);
+    if (idx.size() >= 2) {
+      Eigen::MatrixXcd X(n, static_cast<Index>(idx.size()));
+      for (std::size_t q = 0; q < idx.size(); ++q) X.col(static_cast<Index>(q)) = c[idx[q]].x;
+      Eigen::ColPivHouseholderQR<Eigen::MatrixXcd> qr(X);
+      qr.setThreshold(1e-10);
+      const Index r = qr.rank();
+      const Eigen::MatrixXcd V = qr.householderQ() * Eigen::MatrixXcd::Identity(n, r);
+      const Eigen::MatrixXcd Kp = V.adjoint() * (K * V), Gp = V.adjoint() * (G * V),
+                             Mp = V.adjoint() * (M * V);
+      const Eigen::LLT<Eigen::MatrixXcd> mp(0.5 * (Mp + Mp.adjoint()));
+      if (mp.info() == Eigen::Success) {
+        const Eigen::MatrixXcd MK = mp.solve(Kp), MG = mp.solve(Gp);
+        double scale = std::sqrt(MK.cwiseAbs().colwise().sum().maxCoeff());
+        if (!(scale > 0.0)) scale = 1.0;
+        // [x; s x / c]' = [[0, c I], [−Mp⁻¹Kp / c, −Mp⁻¹Gp]] [x; s x / c] (balanced companion)
+        Eigen::MatrixXcd A = Eigen::MatrixXcd::Zero(2 * r, 2 * r);
+        A.topRightCorner(r, r) = scale * Eigen::MatrixXcd::Identity(r, r);
+        A.bottomLeftCorner(r, r) = -MK / scale;
+        A.bottomRightCorner(r, r) = -MG;
+        const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(A);
+        std::vector<bool> used(static_cast<std::size_t>(2 * r), false);
+        std::vector<std::pair<C, Eigen::VectorXcd>> accepted;
+        for (std::size_t j : idx) {
+          // Repeated frequencies keep their own vectors (the projected solver's may be nearly
+          // parallel there); the D-form step below orthogonalises them.
+          bool repeated = false;
+          for (std::size_t q : idx)
+            repeated = repeated ||
+                       (q != j && std::abs(c[q].s - c[j].s) <= clusterTolerance * std::abs(c[j].s));
+          if (repeated) continue;
+          Index best = -1;
+          for (Index q = 0; q < 2 * r; ++q)
+            if (!used[q] && (best < 0 || std::abs(es.eigenvalues()(q) - c[j].s) <
+                                             std::abs(es.eigenvalues()(best) - c[j].s)))
+              best = q;
+          if (best < 0) continue;
+          Eigen::VectorXcd x = V * es.eigenvectors().col(best).head(r);
+          x.normalize();
+          const C sr = f.rayleigh(es.eigenvalues()(best), x);
+          // A repeated frequency: the projected solver's vectors may be nearly parallel;
+          // keep the candidate's own vector then (the D-form step below separates them).
+          bool parallel = false;
+          for (const auto& [sa, xa] : accepted)
+            parallel = parallel || (std::abs(sa - sr) <= clusterTolerance * std::abs(sr) &&
+                                    std::abs(xa.dot(x)) > 0.9);
+          if (!parallel && f.backward(sr, x) < f.backward(c[j].s, c[j].x)) {
+            accepted.emplace_back(sr, x);
+            used[best] = true;
+            c[j].s = sr;
+            c[j].x = x;
+          }
+        }
+      }
+    }
+  }
   std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) {
     return a.s.imag() != b.s.imag() ? a.s.imag() < b.s.imag() : a.s.real() < b.s.real();
   });
