@@ -26,14 +26,15 @@ Eigen::VectorXd staticSolve(const SparseMatrix& K, const SparseMatrix& M,
   eig::ShiftInvertOptions so;
   so.maxShiftPerturbations = 0;
   eig::ShiftInvertOperator op(K, M, so);
-  const eig::FactorStatus st = op.setShift(0.0, eig::FactorKind::Auto);
+  // Positive definite, or there is no stable equilibrium to linearise about.
+  const eig::FactorStatus st = op.setShift(0.0, eig::FactorKind::Cholesky);
   if (st != eig::FactorStatus::Success || op.shift() != 0.0)
     throw ModeExtractionError(
         std::string("centrifugal stiffening: the static solve under the centrifugal load "
                     "failed (") +
         eig::toString(st) +
-        "): the spinning structure has no static equilibrium (a free body, a mechanism, or "
-        "spun past divergence); constrain it, or give --no-stiffening");
+        "): the spinning structure has no stable static equilibrium (a free body, a mechanism, or "
+        "spun past a divergence of K - Omega^2 M_c); constrain it, or lower the spin rate");
   Eigen::VectorXd u(f.size());
   op.performOp(f.data(), u.data());
   return u;

@@ -1,7 +1,7 @@
 // Modal database: round trips, add/replace, atomic failure, typed errors, h5py interoperability,
 // and the rigid-body properties of a mass matrix against closed forms.
-#include "fem/CrossProductMatrix.hpp"
 #include "synth/ModalDatabase.hpp"
+#include "fem/CrossProductMatrix.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -44,17 +44,14 @@ ComponentModes makeComponent(const std::string& name, int nNodes, int nModes, un
   for (int i = 0; i < nNodes; ++i) {
     c.nodes.id.push_back(100 + 10 * i);
     c.nodes.xyz.row(i) << 1.5 * i, 0.1 * i + u(rng), -0.2 * i;
-    for (int k = 1; k <= 6; ++k)
-      c.dofs.push_back({100 + 10 * i, k});
+    for (int k = 1; k <= 6; ++k) c.dofs.push_back({100 + 10 * i, k});
   }
   const int n = 6 * nNodes;
   std::vector<Eigen::Triplet<double>> t;
   for (int i = 0; i < nNodes; ++i) {
     const double m = 2 + u(rng), j = 0.5 + 0.1 * u(rng), cpl = 0.05 * u(rng);
-    for (int k = 0; k < 3; ++k)
-      t.emplace_back(6 * i + k, 6 * i + k, m);
-    for (int k = 3; k < 6; ++k)
-      t.emplace_back(6 * i + k, 6 * i + k, j);
+    for (int k = 0; k < 3; ++k) t.emplace_back(6 * i + k, 6 * i + k, m);
+    for (int k = 3; k < 6; ++k) t.emplace_back(6 * i + k, 6 * i + k, j);
     t.emplace_back(6 * i, 6 * i + 4, cpl); // T1-R2 coupling, symmetric
     t.emplace_back(6 * i + 4, 6 * i, cpl);
     if (i + 1 < nNodes) { // consistent-mass style coupling of neighbouring T2
@@ -66,8 +63,7 @@ ComponentModes makeComponent(const std::string& name, int nNodes, int nModes, un
   c.mass.setFromTriplets(t.begin(), t.end());
   c.shapes = Eigen::MatrixXd::NullaryExpr(n, nModes, [&] { return u(rng); });
   c.frequencyHz.resize(nModes);
-  for (int k = 0; k < nModes; ++k)
-    c.frequencyHz[k] = 0.5 * (k + 1) + 0.1 * u(rng);
+  for (int k = 0; k < nModes; ++k) c.frequencyHz[k] = 0.5 * (k + 1) + 0.1 * u(rng);
   c.generalizedMass = (c.shapes.transpose() * (c.mass * c.shapes)).diagonal();
   c.damping = Eigen::VectorXd::Constant(nModes, 0.02);
   c.rigid = rigidBodyProperties(c.mass, c.dofs, c.nodes);
@@ -89,8 +85,7 @@ ComponentModes makeComponent(const std::string& name, int nNodes, int nModes, un
   x.spinPoint << 0.5, -1, 2;
   x.stiffening = false;
   x.frequencyHz.resize(nModes);
-  for (int k = 0; k < nModes; ++k)
-    x.frequencyHz[k] = 0.4 * (k + 1) + 0.1 * u(rng);
+  for (int k = 0; k < nModes; ++k) x.frequencyHz[k] = 0.4 * (k + 1) + 0.1 * u(rng);
   x.eigenvalues.resize(nModes, 2);
   x.eigenvalues.col(0) = Eigen::VectorXd::NullaryExpr(nModes, [&] { return 1e-12 * u(rng); });
   x.eigenvalues.col(1) = 2 * M_PI * x.frequencyHz;
@@ -102,11 +97,11 @@ ComponentModes makeComponent(const std::string& name, int nNodes, int nModes, un
   x.sturmCount = nModes;
   x.sturmFrequencyHz = x.frequencyHz[nModes - 1] * 1.000001;
   c.complexModes = x;
-  CampbellTable t;
-  t.spinRates = Eigen::Vector3d(0, 0.1, 0.25);
-  t.frequencyHz = Eigen::MatrixXd::NullaryExpr(3, nModes, [&] { return 1 + u(rng); });
-  t.frequencyHz(2, nModes - 1) = std::nan(""); // a pair not computed at that rate
-  c.campbell = t;
+  CampbellTable table;
+  table.spinRates = Eigen::Vector3d(0, 0.1, 0.25);
+  table.frequencyHz = Eigen::MatrixXd::NullaryExpr(3, nModes, [&] { return 1 + u(rng); });
+  table.frequencyHz(2, nModes - 1) = std::nan(""); // a pair not computed at that rate
+  c.campbell = table;
   c.provenance.creator = "flexdyn test";
   return c;
 }
@@ -172,9 +167,9 @@ void expectSame(const ComponentModes& a, const ComponentModes& b) {
     ASSERT_EQ(a.campbell->frequencyHz.rows(), b.campbell->frequencyHz.rows());
     ASSERT_EQ(a.campbell->frequencyHz.cols(), b.campbell->frequencyHz.cols());
     for (Eigen::Index i = 0; i < a.campbell->frequencyHz.size(); ++i) // NaN == NaN here
-      EXPECT_TRUE(a.campbell->frequencyHz(i) == b.campbell->frequencyHz(i) ||
-                  (std::isnan(a.campbell->frequencyHz(i)) &&
-                   std::isnan(b.campbell->frequencyHz(i))));
+      EXPECT_TRUE(
+          a.campbell->frequencyHz(i) == b.campbell->frequencyHz(i) ||
+          (std::isnan(a.campbell->frequencyHz(i)) && std::isnan(b.campbell->frequencyHz(i))));
   }
   EXPECT_EQ(a.provenance.creator, b.provenance.creator);
 }
@@ -188,8 +183,7 @@ std::string readBytes(const fs::path& p) {
 
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir))
-    names.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
   return names;
 }
 
@@ -272,8 +266,7 @@ TEST_F(ModalDatabaseTest, ReplacingAComponentKeepsOthersAndDoesNotGrowTheFile) {
   db.writeComponent(b);
   const auto size = fs::file_size(file_);
   const std::string createdA = db.readComponent("array").provenance.createdUtc;
-  for (unsigned k = 0; k < 5; ++k)
-    db.writeComponent(makeComponent("boom", 4, 4, 7 + k));
+  for (unsigned k = 0; k < 5; ++k) db.writeComponent(makeComponent("boom", 4, 4, 7 + k));
   const ComponentModes replaced = makeComponent("boom", 6, 3, 20);
   db.writeComponent(replaced);
   expectSame(replaced, db.readComponent("boom"));
@@ -466,8 +459,7 @@ std::map<std::string, std::vector<std::string>> runReader(const std::string& py,
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string outText;
   char buf[4096];
-  while (pipe && fgets(buf, sizeof buf, pipe))
-    outText += buf;
+  while (pipe && fgets(buf, sizeof buf, pipe)) outText += buf;
   status = pipe ? pclose(pipe) : -1;
   std::map<std::string, std::vector<std::string>> lines;
   std::istringstream in(outText);
@@ -479,8 +471,7 @@ std::map<std::string, std::vector<std::string>> runReader(const std::string& py,
     }
     std::istringstream words(line.substr(colon + 2));
     auto& v = lines[line.substr(0, colon)];
-    for (std::string w; words >> w;)
-      v.push_back(w);
+    for (std::string w; words >> w;) v.push_back(w);
   }
   return lines;
 }
@@ -488,15 +479,13 @@ std::map<std::string, std::vector<std::string>> runReader(const std::string& py,
 template <class Derived> std::vector<double> rowMajor(const Eigen::DenseBase<Derived>& m) {
   std::vector<double> v;
   for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j)
-      v.push_back(m(i, j));
+    for (Eigen::Index j = 0; j < m.cols(); ++j) v.push_back(m(i, j));
   return v;
 }
 
 std::vector<double> toDoubles(const std::vector<std::string>& words) {
   std::vector<double> v;
-  for (const std::string& w : words)
-    v.push_back(std::stod(w));
+  for (const std::string& w : words) v.push_back(std::stod(w));
   return v;
 }
 
@@ -535,8 +524,7 @@ TEST_F(ModalDatabaseTest, H5pyReadsTheFileFromTheSchemaAlone) {
   EXPECT_NE(out["array.scipy_csc"], S{"different"});
   const auto gm = toDoubles(out["array.generalized_mass_recomputed"]);
   ASSERT_EQ(gm.size(), 4u);
-  for (int k = 0; k < 4; ++k)
-    EXPECT_NEAR(gm[k], a.generalizedMass[k], 1e-12 * gm[k]);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(gm[k], a.generalizedMass[k], 1e-12 * gm[k]);
   EXPECT_EQ(toDoubles(out["array.rigid_mass"]), std::vector<double>{a.rigid.mass});
   EXPECT_EQ(toDoubles(out["array.rigid_cg"]), rowMajor(a.rigid.cg));
   EXPECT_EQ(toDoubles(out["array.rigid_inertia"]), rowMajor(a.rigid.inertia));
@@ -575,8 +563,7 @@ TEST(RigidBodyProperties, TwoPointMassesGiveTheReducedMassInertia) {
   nodes.xyz << 0, 0, 0, L, h, 0;
   std::vector<Dof> dofs;
   for (int g : {1, 2})
-    for (int k = 1; k <= 3; ++k)
-      dofs.push_back({g, k});
+    for (int k = 1; k <= 3; ++k) dofs.push_back({g, k});
   Eigen::VectorXd d(6);
   d << m1, m1, m1, m2, m2, m2;
   const RigidProperties p = rigidBodyProperties(sparse(d.asDiagonal()), dofs, nodes);
@@ -605,8 +592,7 @@ TEST(RigidBodyProperties, Conm2BlockWithOffsetRecoversItsProperties) {
   nodes.id = {42};
   nodes.xyz = p.transpose();
   std::vector<Dof> dofs;
-  for (int k = 1; k <= 6; ++k)
-    dofs.push_back({42, k});
+  for (int k = 1; k <= 6; ++k) dofs.push_back({42, k});
   const RigidProperties r = rigidBodyProperties(sparse(Mg), dofs, nodes);
   EXPECT_DOUBLE_EQ(r.mass, m);
   EXPECT_LT((r.cg - (p + X)).norm(), 1e-14);

@@ -174,7 +174,9 @@ TEST(SpinningSystem, RotatingCantileverFlapMatchesThePublishedFrequencies) {
     // lead-lag fundamental rises less.
     const double lag = fundamental(s.modes, false);
     EXPECT_NEAR(lag, std::sqrt(w * w - lambda * lambda), 3e-4 * w) << "lambda " << lambda;
-    if (lambda > 0) EXPECT_LT(lag - 3.5160, flap - 3.5160);
+    if (lambda > 0) {
+      EXPECT_LT(lag - 3.5160, flap - 3.5160);
+    }
     EXPECT_EQ(s.modes.sturmCount, s.modes.frequencyHz.size());
   }
 }
@@ -224,8 +226,9 @@ TEST(SpinningSystem, ComplexShapesSatisfyTheQuadraticEigenproblem) {
 
 TEST(SpinningSystem, CampbellTableTracksAFlapModeThroughALagCrossing) {
   // Flap stiffness 0.8, lead-lag 1.0: at rest the flap mode is lower; the flap fundamental rises
-  // faster with spin and crosses the lag one near lambda = 1.6 (Southwell: w^2 ~ w0^2 + 1.19 Omega^2) (Coriolis does not couple
-  // them: 2 Omega x w' lies in the plane of rotation). Column 1 must follow the flap mode.
+  // faster with spin and crosses the lag one near lambda = 1.6 (Southwell: w^2 ~ w0^2 + 1.19
+  // Omega^2) (Coriolis does not couple them: 2 Omega x w' lies in the plane of rotation). Column 1
+  // must follow the flap mode.
   const fem::Model model = rotatingBeam(1.0, 0.8, 20);
   const fem::StructuralMatrices g = fem::assemble(model);
   fem::ConstraintOptions co;

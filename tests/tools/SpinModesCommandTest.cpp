@@ -103,28 +103,39 @@ TEST_F(SpinModesCommand, SpinRatesWriteACampbellTableAndPlot) {
 }
 
 TEST_F(SpinModesCommand, BadSpinInputIsAOneLineErrorAndNoDatabase) {
-  const std::string base = "modes '" + kDeck + "' --out db.h5 --component mass --nmodes 2 ";
+  const std::string base = "modes '" + kDeck + "' --out db.h5 --component mass --nmodes 2 -q ";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--spin-rate 4", "need --spin-axis"},
       {"--spin-rate 4furlongs --spin-axis 0,0,1", "unknown unit 'furlongs'"},
       {"--spin-rate -1 --spin-axis 0,0,1", "must be a finite rate >= 0"},
       {"--spin-rate 4 --spin-axis 0,0,0", "must not be the zero vector"},
       {"--spin-rate 4 --spin-axis 1,2", "expects X,Y,Z"},
-      {"--rforce 7", "7"},
+      {"--rforce 7", "RFORCE set 7 does not exist"},
       {"--rforce 1 --spin-axis 0,0,1", "give --rforce or --spin-axis, not both"},
-      {"--rforce 1 --band 0,3", "--band is not available for complex modes"},
-      // 12EI/r1^3 = 120 < M w^2 = 147: the softened bar has no static equilibrium.
-      {"--spin-rate 7 --spin-axis 0,0,1", "no static equilibrium"},
+      // AE/r1 = 500 < M w^2 = 588: spun past the radial divergence, no stable equilibrium.
+      {"--spin-rate 14 --spin-axis 0,0,1", "no stable static equilibrium"},
+      // 12EI/r1^3 = 120 < M w^2 = 147: without the centrifugal tension the softened bar
+      // diverges sideways (with it, it does not: SpinningSystemTest).
       {"--spin-rate 7 --spin-axis 0,0,1 --no-stiffening", "indefinite"},
   };
   for (const auto& [options, expected] : cases) {
     const test::RunResult r = runFlexdyn(base + options, dir_);
     EXPECT_NE(r.status, 0) << options;
     EXPECT_NE(r.err.find(expected), std::string::npos) << options << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << options << "\n" << r.err;
+    // One line, or a usage error's line and its "(see flexdyn modes --help)".
+    EXPECT_EQ(r.err.rfind("flexdyn", 0), 0u) << options << "\n" << r.err;
+    EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 2) << options << "\n" << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir_ / "db.h5")) << options;
     test::expectNoTemporaries(dir_);
   }
+}
+
+TEST_F(SpinModesCommand, BandIsForRealModesOnly) {
+  const test::RunResult r =
+      runFlexdyn("modes '" + kDeck + "' --out db.h5 --component mass --band 0,3 --rforce 1", dir_);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--band is not available for complex modes"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "db.h5"));
 }
 
 TEST_F(SpinModesCommand, AFreeBodyCannotSpin) {
@@ -138,7 +149,7 @@ TEST_F(SpinModesCommand, AFreeBodyCannotSpin) {
       "modes free.bdf --out db.h5 --component beam --nmodes 8 --spin-rate 1 --spin-axis 0,0,1",
       dir_);
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.err.find("free-free"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(free-free, 6 rigid-body motions)"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "db.h5"));
   // Constrained but still free to move rigidly (the planar free beam: PS 345 on every grid).
   const std::string planar = std::string(FLEXDYN_SOURCE_DIR) + "/data/decks/free_beam_40.bdf";
@@ -147,6 +158,6 @@ TEST_F(SpinModesCommand, AFreeBodyCannotSpin) {
                                            "--spin-rate 1 --spin-axis 0,0,1 --no-stiffening",
                                        dir_);
   EXPECT_NE(p.status, 0);
-  EXPECT_NE(p.err.find("singular"), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("(constrained, 3 rigid-body motions)"), std::string::npos) << p.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "db.h5"));
 }

@@ -18,6 +18,7 @@
 #include <iomanip>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace flexdyn::cli {
@@ -183,6 +184,23 @@ int runModes(const std::vector<std::string>& args) {
   if (!quiet)
     o.progress = [](const std::string& m) { std::cerr << "flexdyn modes: " << m << '\n'; };
 
+  // The spin options are checked before any work.
+  std::optional<synth::SpinOptions> spin;
+  std::vector<double> spinRates;
+  eig::ModeRequest spinRequest;
+  if (spinRequested(vm)) {
+    const std::string timeUnit = o.units ? o.units->time : model.units.time;
+    spin = spinOptions(vm, model, timeUnit);
+    if (vm.count("spin-rates"))
+      spinRates = parseSpinRates("--spin-rates", vm["spin-rates"].as<std::string>(), timeUnit);
+    if (vm.count("band"))
+      throw UsageError{"--band is not available for complex modes: give --nmodes or --fmax"};
+    spinRequest = synth::modeRequest(model, o);
+    if (spinRequest.kind == eig::ModeRequest::Kind::Band)
+      throw UsageError{"the deck's EIGRL asks for a band (V1 > 0), which complex modes do not "
+                       "take: give --nmodes or --fmax"};
+  }
+
   const fem::StructuralMatrices g = fem::assemble(model);
   const fem::ConstrainedSystem a = synth::constrainForModes(model, g, o);
   if (vm.count("export-matrices")) {
@@ -204,28 +222,25 @@ int runModes(const std::vector<std::string>& args) {
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
 
   synth::ComplexModeReport spinReport;
-  if (spinRequested(vm)) {
-    synth::SpinOptions so = spinOptions(vm, model, c.units.time);
-    if (c.boundary == synth::Boundary::FreeFree)
+  if (spin) {
+    if (report.rigidBodyMotions > 0)
       throw synth::ModeExtractionError(
-          model.source + ": complex modes of a free-free component are not available: a free "
-                         "body spinning has no vibration modes of its rigid motions in the "
-                         "rotating frame; clamp the interface (--interface GRID) or constrain it");
-    const eig::ModeRequest request = synth::modeRequest(model, o);
-    if (request.kind == eig::ModeRequest::Kind::Band)
-      throw UsageError{"--band is not available for complex modes: give --nmodes or --fmax"};
+          model.source + ": complex modes of a component that can move rigidly (" +
+          std::string(synth::toString(c.boundary)) + ", " +
+          std::to_string(report.rigidBodyMotions) +
+          " rigid-body motions) are not available: a free body spinning has no vibration modes "
+          "of its rigid motions in the rotating frame; clamp the interface (--interface GRID) "
+          "or constrain it");
     try {
-      if (vm.count("spin-rates")) {
-        const std::vector<double> list =
-            parseSpinRates("--spin-rates", vm["spin-rates"].as<std::string>(), c.units.time);
-        const Eigen::VectorXd rates =
-            Eigen::Map<const Eigen::VectorXd>(list.data(), static_cast<Eigen::Index>(list.size()));
-        c.campbell = synth::campbellTable(model, g, a, so, rates, request, o.progress);
-        if (!vm.count("spin-rate") && !vm.count("rforce"))         // the modes at the last rate
-          so.spin.omega = rates[rates.size() - 1] * so.spin.omega; // omega holds the unit axis
+      if (!spinRates.empty()) {
+        const Eigen::VectorXd rates = Eigen::Map<const Eigen::VectorXd>(
+            spinRates.data(), static_cast<Eigen::Index>(spinRates.size()));
+        c.campbell = synth::campbellTable(model, g, a, *spin, rates, spinRequest, o.progress);
+        if (!vm.count("spin-rate") && !vm.count("rforce")) // the modes at the last rate
+          spin->spin.omega *= rates[rates.size() - 1];     // omega holds the unit axis
       }
-      c.complexModes =
-          synth::extractComplexModes(model, g, a, so, request, o.damping, o.progress, &spinReport);
+      c.complexModes = synth::extractComplexModes(model, g, a, *spin, spinRequest, o.damping,
+                                                  o.progress, &spinReport);
     } catch (const synth::ModeExtractionError& e) { // name the deck
       throw synth::ModeExtractionError(model.source + ": " + e.what());
     }
