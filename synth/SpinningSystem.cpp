@@ -26,15 +26,16 @@ Eigen::VectorXd staticSolve(const SparseMatrix& K, const SparseMatrix& M,
   eig::ShiftInvertOptions so;
   so.maxShiftPerturbations = 0;
   eig::ShiftInvertOperator op(K, M, so);
-  // Positive definite, or there is no stable equilibrium to linearise about.
-  const eig::FactorStatus st = op.setShift(0.0, eig::FactorKind::Cholesky);
+  // K - Omega^2 M_c may be indefinite (a lead-lag plane softened past its frequency, held by the
+  // tension this solve gives); the stability of the state is K' = K - Omega^2 M_c + K_G's.
+  const eig::FactorStatus st = op.setShift(0.0, eig::FactorKind::Auto);
   if (st != eig::FactorStatus::Success || op.shift() != 0.0)
     throw ModeExtractionError(
         std::string("centrifugal stiffening: the static solve under the centrifugal load "
                     "failed (") +
         eig::toString(st) +
-        "): the spinning structure has no stable static equilibrium (a free body, a mechanism, or "
-        "spun past a divergence of K - Omega^2 M_c); constrain it, or lower the spin rate");
+        "): the spinning structure has no static equilibrium (a free body, a mechanism, or a "
+        "spin rate at a divergence speed of K - Omega^2 M_c); constrain it, or change the rate");
   Eigen::VectorXd u(f.size());
   op.performOp(f.data(), u.data());
   return u;

@@ -112,8 +112,9 @@ TEST_F(SpinModesCommand, BadSpinInputIsAOneLineErrorAndNoDatabase) {
       {"--spin-rate 4 --spin-axis 1,2", "expects X,Y,Z"},
       {"--rforce 7", "RFORCE set 7 does not exist"},
       {"--rforce 1 --spin-axis 0,0,1", "give --rforce or --spin-axis, not both"},
-      // AE/r1 = 500 < M w^2 = 588: spun past the radial divergence, no stable equilibrium.
-      {"--spin-rate 14 --spin-axis 0,0,1", "no stable static equilibrium"},
+      // AE/r1 = 500 < M w^2 = 588: spun past the radial divergence (the static solve gives a
+      // compression; K' is indefinite radially).
+      {"--spin-rate 14 --spin-axis 0,0,1", "indefinite"},
       // 12EI/r1^3 = 120 < M w^2 = 147: without the centrifugal tension the softened bar
       // diverges sideways (with it, it does not: SpinningSystemTest).
       {"--spin-rate 7 --spin-axis 0,0,1 --no-stiffening", "indefinite"},
