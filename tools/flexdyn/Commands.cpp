@@ -15,7 +15,8 @@ int runInspect(const std::vector<std::string>& args);
 const std::vector<Command>& commands() {
   static const std::vector<Command> list{
       {"summary", "read a deck, check it and print the model summary", runSummary},
-      {"modes", "real modes of a deck into the HDF5 modal database", runModes},
+      {"modes", "real modes of a deck (and complex modes, spinning) into the HDF5 modal database",
+       runModes},
       {"inspect", "tables of a modal database's components and modes", runInspect},
       {"select", "interface participation and mode selection of a component", runSelect},
       {"transient", "full-FE direct transient response (Newmark/HHT) into HDF5", runTransient},
