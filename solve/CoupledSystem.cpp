@@ -35,6 +35,43 @@ Eigen::MatrixXd crossShapes(const synth::ComponentModes& c, const Eigen::MatrixX
   return out;
 }
 
+/// Psi^T f of the d'Alembert load of the undeformed positions per b_j b_k (columns xx yy zz xy
+/// yz zx, synth::geometricLoadNames() 6..11) from the nodal mass matrix: translations
+/// -W_j W_k rho (symmetrised, rho from `point`), rotations zero. Exact for a lumped mass and for
+/// the linear axial interpolation of straight members; the stored invariants' loads (element
+/// mass interpolation, CONM2 offsets) are used instead when the component has them.
+Eigen::MatrixXd nodalCentrifugalLoads(const synth::ComponentModes& c, const Eigen::MatrixXd& Psi,
+                                      const Eigen::Vector3d& point) {
+  std::map<std::int64_t, Eigen::Index> node;
+  for (std::size_t i = 0; i < c.nodes.id.size(); ++i)
+    node[c.nodes.id[i]] = static_cast<Eigen::Index>(i);
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(Psi.rows(), 6);
+  for (std::size_t k = 0; k < c.dofs.size(); ++k) {
+    const int comp = c.dofs[k].component;
+    if (comp > 3) continue;
+    const Eigen::Vector3d rho = c.nodes.xyz.row(node.at(c.dofs[k].grid)).transpose() - point;
+    for (int q = 0; q < 6; ++q) {
+      const int j = q < 3 ? q : q - 3, l = q < 3 ? q : (q - 2) % 3;
+      const Eigen::Matrix3d Wj = skew(Eigen::Vector3d::Unit(j)),
+                            Wl = skew(Eigen::Vector3d::Unit(l));
+      const Eigen::Vector3d w =
+          q < 3 ? Eigen::Vector3d(-Wj * Wj * rho) : Eigen::Vector3d(-(Wj * Wl + Wl * Wj) * rho);
+      V(static_cast<Eigen::Index>(k), q) = w[comp - 1];
+    }
+  }
+  return Psi.transpose() * (c.mass * V);
+}
+
+/// Rows and columns `modes` of m.
+Eigen::MatrixXd retained(const Eigen::MatrixXd& m, const std::vector<std::int64_t>& modes) {
+  const auto n = static_cast<Eigen::Index>(modes.size());
+  Eigen::MatrixXd out(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      out(i, j) = m(modes[static_cast<std::size_t>(i)], modes[static_cast<std::size_t>(j)]);
+  return out;
+}
+
 } // namespace
 
 Eigen::Matrix3d CoupledSystem::attitude(const double* y) {
@@ -47,7 +84,10 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
                              std::vector<StationForce> forces,
                              std::vector<std::vector<ForceHistory>> hinge, CoupledOptions options)
     : stationName_(station.name), stationModes_(station.modes),
-      motionDependent_(options.motionDependentTerms) {
+      motionDependent_(options.motionDependentTerms), spinStiffening_(options.spinStiffening) {
+  if (spinStiffening_ && !motionDependent_)
+    throw CoupledSystemError("spin stiffening needs the motion-dependent terms "
+                             "(include_motion_dependent_terms = true)");
   for (int a = 0; a < 6; ++a)
     locked_[static_cast<std::size_t>(a)] = !station.rigidDofs[static_cast<std::size_t>(a)];
   const synth::ComponentModes* sc = station.component.get();
@@ -158,6 +198,16 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
     }
     p.torque.resize(static_cast<std::size_t>(p.nh));
 
+    const synth::GeometricStiffness* gs = c.geometricStiffness ? &*c.geometricStiffness : nullptr;
+    if (spinStiffening_ && !gs)
+      throw CoupledSystemError(who + ": component " + c.name +
+                               " has no geometric stiffness invariants, which spin stiffening "
+                               "needs (flexdyn modes computes them for a cantilever unless "
+                               "--no-geometric-stiffness)");
+    if (gs && (gs->point - iface).norm() > 1e-9 * (1.0 + iface.norm()))
+      throw CoupledSystemError(who + ": component " + c.name +
+                               ": the geometric stiffness invariants are not about the "
+                               "interface grid");
     if (motionDependent_ && p.n > 0) {
       Eigen::MatrixXd Psi(c.shapes.rows(), p.n);
       for (Eigen::Index k = 0; k < p.n; ++k)
@@ -170,6 +220,16 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
         for (int bx = 0; bx < 3; ++bx) // sum m Psi^T e~_a e~_b Psi = -(e~_a Psi)^T M (e~_b Psi)
           p.centrifugal.push_back(-EP[static_cast<std::size_t>(ax)].transpose() *
                                   (c.mass * EP[static_cast<std::size_t>(bx)]));
+      p.fc.resize(p.n, 6);
+      if (gs) {
+        for (Eigen::Index k = 0; k < p.n; ++k)
+          p.fc.row(k) = gs->modalLoads.row(a.modes[static_cast<std::size_t>(k)]).segment<6>(6);
+      } else {
+        p.fc = nodalCentrifugalLoads(c, Psi, iface);
+      }
+      if (spinStiffening_)
+        for (const Eigen::MatrixXd& k : gs->invariants) p.kg.push_back(retained(k, a.modes));
+      p.kgXi = Eigen::VectorXd::Zero(p.n);
     }
 
     p.A = p.Csj;
@@ -568,6 +628,16 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
             r.noalias() -=
                 (b[a] * b[c]) * p.centrifugal[static_cast<std::size_t>(3 * a + c)].lazyProduct(xi);
         }
+        // The undeformed positions' inertial load: -Psi^T M (b~ a + b~ b~ rho).
+        Vector6d bb;
+        bb << b[0] * b[0], b[1] * b[1], b[2] * b[2], b[0] * b[1], b[1] * b[2], b[2] * b[0];
+        r.noalias() += p.fc.lazyProduct(bb);
+        r.noalias() -= p.Lm.leftCols<3>().lazyProduct(b.cross(Eigen::Vector3d(p.z.head<3>())));
+        if (spinStiffening_) // centrifugal tension: sum b_j b_k K_hat_jk xi
+          for (int k = 0; k < 6; ++k) {
+            p.kgXi.noalias() = p.kg[static_cast<std::size_t>(6 + k)].lazyProduct(xi);
+            r -= bb[k] * p.kgXi;
+          }
       }
     }
   }
@@ -590,6 +660,30 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
       rhs_.segment(6, ns_).noalias() +=
           F.P.topRows(3).transpose().lazyProduct(f) + F.P.bottomRows(3).transpose().lazyProduct(m);
   }
+  EvaluationStatus ss = solveAccelerations();
+  if (ss != EvaluationStatus::Ok || !spinStiffening_) return ss;
+  addAccelerationStiffening(y);
+  return solveAccelerations();
+}
+
+void CoupledSystem::addAccelerationStiffening(const double* y) {
+  for (Part& p : parts_) {
+    if (p.n == 0) continue;
+    // z' = Z u' + Z' u (as modalAcceleration); the origin's acceleration is a' + b x a.
+    Vector6d zd = interfaceMotion(p, udS_);
+    for (Eigen::Index k = 0; k < p.nh; ++k) zd.tail<3>() += p.g.col(k) * udS_[p.hU + k];
+    zd += p.zdv;
+    zd.head<3>() += p.z.tail<3>().cross(p.z.head<3>());
+    const Eigen::Map<const Eigen::VectorXd> xi(y + p.mU + 1, p.n);
+    auto r = rhs_.segment(p.mU, p.n);
+    for (int k = 0; k < 6; ++k) {
+      p.kgXi.noalias() = p.kg[static_cast<std::size_t>(k)].lazyProduct(xi);
+      r -= zd[k] * p.kgXi;
+    }
+  }
+}
+
+EvaluationStatus CoupledSystem::solveAccelerations() {
   for (int a = 0; a < 6; ++a)
     if (locked_[static_cast<std::size_t>(a)]) rhs_[a] = 0.0;
   if (lowRank_) { // Woodbury: M^-1 r = z - H (I + dQ C)^-1 dQ E z, z = M_c^-1 r

@@ -18,7 +18,14 @@
 // with p = M u. This is the report's level (invariants at the undeformed geometry, [G] and [B]
 // of eq. 9 absent); it conserves energy, linear momentum and angular momentum exactly.
 // With motionDependentTerms the appendage modal rows gain eq. 12's [G] xi and [B] xi' terms
-// (centrifugal softening and Coriolis coupling from the appendage's angular velocity b).
+// (centrifugal softening and Coriolis coupling from the appendage's angular velocity b) and
+// their zeroth-order counterpart, the inertial load of the undeformed positions,
+// Psi^T M (b~ a + b~ b~ rho). With spinStiffening (needs motionDependentTerms) they also gain
+// the geometric stiffness of the inertial loads, sum_p lambda_p K_hat_p xi, from the component's
+// unit-load invariants (synth/GeometricStiffnessInvariants.hpp): lambda = (frame acceleration,
+// angular acceleration, b_j b_k); the accelerations are those of the same evaluation solved
+// without their own stiffening term, then the accelerations are solved once more (explicit, no
+// loop: the error is second order in xi). docs/theory.md "Spin stiffening".
 //
 // M(theta) is never refactorised in derivatives(). All of its hinge-angle dependence is in a
 // small block per hinged appendage: with w_J = E_J u = [B_J u_S; theta_J'; xi_J'] (E_J constant)
@@ -82,7 +89,8 @@ struct StationForce {
 };
 
 struct CoupledOptions {
-  bool motionDependentTerms = false;             // eq. 9/12 [G], [B] on appendage modes
+  bool motionDependentTerms = false; // eq. 9/12 [G], [B] on appendage modes
+  bool spinStiffening = false;       // sum lambda_p K_hat_p xi (needs motionDependentTerms)
   std::optional<Eigen::VectorXd> stationDamping; // g per retained station mode
 };
 
@@ -194,6 +202,11 @@ private:
     std::vector<ForceHistory> torque; // per hinge axis
     // [G], [B] invariants: sum m Psi^T e~_a Psi (3), sum m Psi^T e~_a e~_b Psi (9), n x n.
     std::vector<Eigen::MatrixXd> gyro, centrifugal;
+    // Inertial load of the undeformed positions per b_j b_k (n x 6, loads 6..11 of
+    // synth::GeometricStiffness) and the 12 geometric-stiffness invariants (spinStiffening).
+    Eigen::MatrixXd fc;
+    std::vector<Eigen::MatrixXd> kg;
+    Eigen::VectorXd kgXi; // work: K_hat_p xi
     // Work storage (sized once).
     Eigen::Matrix3d A;             // A_J = C_SJ C_J(theta), appendage -> S
     Eigen::Matrix<double, 3, 3> g; // hinge axes in appendage axes (columns, nh used)
@@ -239,6 +252,11 @@ private:
   void massAt(const double* y);
   /// u_S' for (t, y) into udS_.
   EvaluationStatus evaluate(double t, const double* y);
+  /// udS_ = M^-1 rhs_ (locked rows of rhs_ zeroed first), by Woodbury or the direct factor.
+  EvaluationStatus solveAccelerations();
+  /// The acceleration part of the spin stiffening, -sum_{p<6} lambda_p K_hat_p xi, into rhs_
+  /// from the accelerations udS_ of the first solve (y: the state).
+  void addAccelerationStiffening(const double* y);
   /// Inertial wrench -[F; T] (appendage axes, about the interface) of the points in `inv`.
   Wrench modalAcceleration(const Part& p, const BodyInvariants& inv, const double* y) const;
 
@@ -246,7 +264,7 @@ private:
   std::vector<std::int64_t> stationModes_;
   Eigen::Index ns_ = 0, nq_ = 0, nu_ = 0, S_ = 0;
   std::array<bool, 6> locked_{};
-  bool motionDependent_ = false, frozen_ = false, factored_ = false;
+  bool motionDependent_ = false, spinStiffening_ = false, frozen_ = false, factored_ = false;
   bool loadKinematics_ = false; // snapshot: kinematics of the fixed parts too
   Eigen::MatrixXd Mst_;         // station Mz (6 + ns) about O_B
   Eigen::VectorXd Ks_, Ds_;

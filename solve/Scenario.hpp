@@ -77,6 +77,8 @@ struct SimulationSpec {
   double rhoInfinity = 0.8; // generalized-alpha
   std::int64_t massUpdateSteps = 0;
   bool motionDependentTerms = false;
+  bool spinStiffening = false; // include_spin_stiffening (needs motionDependentTerms)
+  SourcePosition spinStiffeningAt;
   double summaryInterval = 0;
   SourcePosition at, durationAt;
 };

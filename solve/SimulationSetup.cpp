@@ -132,6 +132,16 @@ SimulationSetup buildSimulation(const Scenario& s) {
 
   CoupledOptions co;
   co.motionDependentTerms = s.simulation.motionDependentTerms;
+  co.spinStiffening = s.simulation.spinStiffening;
+  if (co.spinStiffening)
+    for (std::size_t j = 0; j < s.appendages.size(); ++j)
+      if (!la.appendage(j).component->geometricStiffness)
+        throw ScenarioError(s.simulation.spinStiffeningAt, "simulation.include_spin_stiffening",
+                            "appendage " + s.appendages[j].name + ": component " +
+                                la.appendage(j).component->name + " in " +
+                                s.appendages[j].ref.database.string() +
+                                " has no geometric_stiffness invariants; recompute its modes "
+                                "with flexdyn modes (without --no-geometric-stiffness)");
   co.stationDamping =
       dampingOf(s.station.damping, la.stationModeCount(), s.station.dampingAt, "station.damping");
   try {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <complex>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -71,6 +72,16 @@ struct Selection {
 /// phi_k = [s_k x_k; x_k] of eq. 17 has phi_k^* D phi_k = i, i.e. (omega^2 x^H M x + x^H K' x) /
 /// omega = 1, and the largest |component| of x_k is real positive. Left shapes y_k satisfy
 /// y_k^T Q(s_k) = 0 (the conjugates of x_k for a conservative spinning structure).
+/// Interface coefficients of a spinning cantilever's pairs, basic axes, force and moment about the
+/// interface grid, per unit complex coordinate Y_k (q = sum 2 Re(x_k Y_k)): with D the rigid-body
+/// vectors about the interface, `gyroscopic` = D^T G x_k, `softening` = D^T K_c x_k and
+/// `reaction` = -(K + K_G) x_k at the interface grid (the load the appendage puts on its support);
+/// `steadyLoad` = D^T f_c, the steady pull of the spinning appendage on its support.
+struct ComplexInterface {
+  Eigen::Matrix<std::complex<double>, 6, Eigen::Dynamic> gyroscopic, softening, reaction;
+  Eigen::Matrix<double, 6, 1> steadyLoad = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
 struct ComplexModes {
   double spinRate = 0;                                       // rad per units_time
   Eigen::Vector3d spinAxis = Eigen::Vector3d::UnitZ();       // unit, basic
@@ -84,6 +95,8 @@ struct ComplexModes {
   std::vector<std::int64_t> signature;                       // +1, or -1 if omega^2 m + k < 0
   std::optional<std::int64_t> sturmCount; // negatives of H(omega) at sturmFrequencyHz
   double sturmFrequencyHz = 0;
+  std::optional<std::int64_t> interfaceGrid; // cantilever: the clamped grid of `interface`
+  std::optional<ComplexInterface> interface;
 };
 
 /// Frequencies of the pairs against spin rate (a Campbell diagram): row r of `frequencyHz`
@@ -93,6 +106,24 @@ struct CampbellTable {
   Eigen::VectorXd spinRates; // rad per units_time
   Eigen::MatrixXd frequencyHz;
 };
+
+/// Modal geometric-stiffness invariants of a cantilever component for unit inertial loads
+/// (docs/theory.md "Spin stiffening"; stored under geometric_stiffness/). Load p is the
+/// d'Alembert load per unit lambda_p over the element mass interpolation, in the component's
+/// (basic) axes about the interface point: p = 0..2 a unit translational acceleration of the
+/// frame (f = -M D_t e_j), 3..5 a unit angular acceleration (f = -M D_r e_j), 6..11 the products
+/// of the angular velocity b_x^2, b_y^2, b_z^2, b_x b_y, b_y b_z, b_z b_x (the centrifugal field
+/// -M b~ b~ rho, symmetrised). Each is solved clamped, K u_p = f_p; its element axial forces
+/// give K_G,p and invariants[p] = Psi^T K_G,p Psi over every stored mode.
+struct GeometricStiffness {
+  static constexpr int kLoads = 12;
+  std::vector<Eigen::MatrixXd> invariants;         // kLoads, each n_modes x n_modes (symmetric)
+  Eigen::MatrixXd modalLoads;                      // n_modes x kLoads: Psi^T f_p
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(); // the interface grid (basic), rho's origin
+};
+
+/// "accel_x", ..., "alpha_x", ..., "bxbx", ...: the loads' names in storage order.
+const std::vector<std::string>& geometricLoadNames();
 
 /// Who wrote a component. `creator` is set by the caller; the database stamps the other two.
 struct Provenance {
@@ -123,6 +154,7 @@ struct ComponentModes {
   std::optional<Selection> selection;
   std::optional<ComplexModes> complexModes; // spinning: the gyroscopic modes at spinRate
   std::optional<CampbellTable> campbell;    // spinning: frequencies against spin rate
+  std::optional<GeometricStiffness> geometricStiffness; // cantilever: spin-stiffening invariants
   Provenance provenance;
 };
 

@@ -172,6 +172,16 @@ void readSolverSections(TableReader& top, Scenario& s) {
       if (!b) t->fail("include_motion_dependent_terms", "expected true or false");
       m.motionDependentTerms = b->get();
     }
+    if (const toml::node* n = t->find("include_spin_stiffening")) {
+      const auto* b = n->as_boolean();
+      if (!b) t->fail("include_spin_stiffening", "expected true or false");
+      m.spinStiffening = b->get();
+      m.spinStiffeningAt = t->at("include_spin_stiffening");
+      if (m.spinStiffening && !m.motionDependentTerms)
+        t->fail("include_spin_stiffening",
+                "needs include_motion_dependent_terms = true (the stiffening acts with the "
+                "centrifugal and Coriolis terms)");
+    }
     m.summaryInterval = positive(*t, "summary_interval", 0.0, true);
     t->finish();
   }

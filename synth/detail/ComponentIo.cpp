@@ -50,7 +50,7 @@ std::string utcNow() {
 // Units attributes, built from the file's unit names. "shape" stands for the units of one
 // entry of modes/shapes (the DOF's units per unit modal coordinate).
 struct UnitNames {
-  std::string L, M, T;
+  std::string L, M, T, F;
   std::string frequency() const { return T == "s" ? "Hz" : "1/" + T; }
   std::string shape() const {
     return L + " (components 1-3), rad (components 4-6), per unit modal coordinate";
@@ -205,6 +205,17 @@ void writeComplexModes(const Object& parent, const ComplexModes& x, const UnitNa
       u.L + " (components 1-3), rad (components 4-6), per unit complex modal coordinate";
   writeComplexMatrix(g, "shapes", x.shapes, shapeUnits);
   writeComplexMatrix(g, "left_shapes", x.leftShapes, shapeUnits);
+  if (x.interface) {
+    Object i = createGroup(g, "interface");
+    writeAttribute(i, "grid", *x.interfaceGrid);
+    const std::string per = " per unit complex modal coordinate";
+    const std::string loads = u.F + " (1-3), " + u.F + "*" + u.L + " (4-6)";
+    writeComplexMatrix(i, "gyroscopic", x.interface->gyroscopic, loads + " * " + u.T + per);
+    writeComplexMatrix(i, "softening", x.interface->softening, loads + per);
+    writeComplexMatrix(i, "reaction", x.interface->reaction, loads + per);
+    writeDataset(i, "steady_load", x.interface->steadyLoad.data(), {6}, loads);
+    i.h.close(i.at);
+  }
   g.h.close(g.at);
 }
 
@@ -231,7 +242,64 @@ ComplexModes readComplexModes(const Object& parent, hsize_t nDof) {
   x.signature = sig.values;
   x.shapes = readComplexMatrix(g, "shapes", nDof, n);
   x.leftShapes = readComplexMatrix(g, "left_shapes", nDof, n);
+  if (hasLink(g, "interface")) {
+    const Object i = openChild(g, "interface");
+    x.interfaceGrid = readIntAttribute(i, "grid");
+    ComplexInterface ci;
+    ci.gyroscopic = readComplexMatrix(i, "gyroscopic", 6, n);
+    ci.softening = readComplexMatrix(i, "softening", 6, n);
+    ci.reaction = readComplexMatrix(i, "reaction", 6, n);
+    ci.steadyLoad = readVector(i, "steady_load", 6);
+    x.interface = std::move(ci);
+  }
   return x;
+}
+
+/// The loads attribute: the 12 names in storage order, comma-separated.
+std::string geometricLoadList() {
+  std::string names;
+  for (const std::string& n : geometricLoadNames()) names += (names.empty() ? "" : ",") + n;
+  return names;
+}
+
+void writeGeometricStiffness(const Object& parent, const GeometricStiffness& k,
+                             const UnitNames& u) {
+  Object g = createGroup(parent, "geometric_stiffness");
+  writeAttribute(g, "loads", geometricLoadList());
+  const auto n = static_cast<hsize_t>(k.modalLoads.rows());
+  std::vector<double> v;
+  v.reserve(GeometricStiffness::kLoads * n * n);
+  for (const Eigen::MatrixXd& m : k.invariants)
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (Eigen::Index j = 0; j < m.cols(); ++j) v.push_back(m(i, j));
+  const std::string per = " per unit lambda_p: lambda in " + u.L + "/" + u.T +
+                          "^2 (accel_*), rad/" + u.T + "^2 (alpha_*), rad^2/" + u.T +
+                          "^2 (products)";
+  writeDataset(g, "invariants", v.data(), {GeometricStiffness::kLoads, n, n},
+               u.M + "*shape^2/" + u.T + "^2" + per);
+  writeMatrix(g, "modal_loads", k.modalLoads, u.M + "*" + u.L + "*shape/" + u.T + "^2" + per);
+  writeDataset(g, "point", k.point.data(), {3}, u.L);
+  g.h.close(g.at);
+}
+
+GeometricStiffness readGeometricStiffness(const Object& parent, hsize_t nModes) {
+  const Object g = openChild(parent, "geometric_stiffness");
+  const std::string expected = geometricLoadList();
+  const std::string names = readStringAttribute(g, "loads");
+  if (names != expected)
+    fail<FormatError>(g.at,
+                      "loads '" + names + "' are not the 12 loads in the order '" + expected + "'");
+  GeometricStiffness k;
+  constexpr auto P = static_cast<hsize_t>(GeometricStiffness::kLoads);
+  const Array<double> inv = readDoubles(g, "invariants");
+  expectDims(inv, {P, nModes, nModes});
+  const auto n = static_cast<Eigen::Index>(nModes);
+  for (hsize_t p = 0; p < P; ++p)
+    k.invariants.push_back(
+        Eigen::Map<const RowMatrix>(inv.values.data() + p * nModes * nModes, n, n));
+  k.modalLoads = readRows<GeometricStiffness::kLoads>(g, "modal_loads", nModes);
+  k.point = readVector(g, "point", 3);
+  return k;
 }
 
 } // namespace
@@ -331,6 +399,34 @@ void validate(const ComponentModes& c, const std::string& file) {
     for (std::int64_t sg : x->signature)
       ck.require(sg == 1 || sg == -1, "complex_modes signature must be +1 or -1");
     if (x->sturmCount) ck.require(*x->sturmCount >= 0, "complex_modes sturm_count is negative");
+    if (const auto& i = x->interface) {
+      ck.require(x->interfaceGrid && ids.count(*x->interfaceGrid) == 1,
+                 "complex_modes interface grid is not among the nodes");
+      ck.size(i->gyroscopic.cols(), n, "complex_modes interface gyroscopic columns");
+      ck.size(i->softening.cols(), n, "complex_modes interface softening columns");
+      ck.size(i->reaction.cols(), n, "complex_modes interface reaction columns");
+      ck.require(allFinite(i->gyroscopic.real()) && allFinite(i->gyroscopic.imag()) &&
+                     allFinite(i->softening.real()) && allFinite(i->softening.imag()) &&
+                     allFinite(i->reaction.real()) && allFinite(i->reaction.imag()) &&
+                     allFinite(i->steadyLoad),
+                 "complex_modes interface has non-finite values");
+    }
+  }
+  if (const auto& k = c.geometricStiffness) {
+    ck.require(c.boundary == Boundary::Cantilever,
+               "geometric_stiffness belongs to a cantilever component");
+    ck.size(static_cast<Eigen::Index>(k->invariants.size()), GeometricStiffness::kLoads,
+            "geometric_stiffness invariants (loads)");
+    for (const Eigen::MatrixXd& m : k->invariants) {
+      ck.size(m.rows(), nModes, "geometric_stiffness invariants rows (n_modes)");
+      ck.size(m.cols(), nModes, "geometric_stiffness invariants columns (n_modes)");
+      ck.require(allFinite(m), "geometric_stiffness invariants have non-finite values");
+    }
+    ck.size(k->modalLoads.rows(), nModes, "geometric_stiffness modal_loads rows (n_modes)");
+    ck.size(k->modalLoads.cols(), GeometricStiffness::kLoads,
+            "geometric_stiffness modal_loads columns");
+    ck.require(allFinite(k->modalLoads) && allFinite(k->point),
+               "geometric_stiffness modal_loads or point have non-finite values");
   }
   if (const auto& t = c.campbell) {
     ck.size(t->frequencyHz.rows(), t->spinRates.size(), "campbell frequency_hz rows (n_rates)");
@@ -350,7 +446,7 @@ void validate(const ComponentModes& c, const std::string& file) {
 }
 
 void writeComponentGroup(const Object& components, const ComponentModes& c) {
-  const UnitNames u{c.units.length, c.units.mass, c.units.time};
+  const UnitNames u{c.units.length, c.units.mass, c.units.time, c.units.force};
   Object g = createGroup(components, c.name);
   writeAttribute(g, "boundary", std::string(toString(c.boundary)));
   if (c.interfaceGrid) writeAttribute(g, "interface_grid", *c.interfaceGrid);
@@ -414,6 +510,7 @@ void writeComponentGroup(const Object& components, const ComponentModes& c) {
     part.h.close(part.at);
   }
   if (const auto& x = c.complexModes) writeComplexModes(g, *x, u);
+  if (const auto& k = c.geometricStiffness) writeGeometricStiffness(g, *k, u);
   if (const auto& t = c.campbell) {
     Object cg = createGroup(g, "campbell");
     writeVector(cg, "spin_rate", t->spinRates, "rad/" + u.T);
@@ -493,6 +590,7 @@ ComponentModes readComponentGroup(const Object& g, const std::string& name, cons
         readRows<6>(part, "effective_mass", nModes), readRows<6>(part, "mpf", nModes)};
   }
   if (hasLink(g, "complex_modes")) c.complexModes = readComplexModes(g, nDof);
+  if (hasLink(g, "geometric_stiffness")) c.geometricStiffness = readGeometricStiffness(g, nModes);
   if (hasLink(g, "campbell")) {
     const Object cg = openChild(g, "campbell");
     const Array<double> rates = readDoubles(cg, "spin_rate");

@@ -9,6 +9,7 @@
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckReader.hpp"
 #include "synth/ComponentModeBuilder.hpp"
+#include "synth/GeometricStiffnessInvariants.hpp"
 #include "synth/ModalDatabase.hpp"
 #include "synth/SpinningSystem.hpp"
 
@@ -147,6 +148,9 @@ int runModes(const std::vector<std::string>& args) {
       "no-coriolis", "leave out the Coriolis matrix G")(
       "no-softening", "leave out the centrifugal softening -Omega^2 M_c")(
       "no-stiffening", "leave out the centrifugal stiffening K_G (the report's Gupta model)")(
+      "no-geometric-stiffness",
+      "skip the spin-stiffening invariants of a cantilever component (12 unit-load static "
+      "solves; the simulator's include_spin_stiffening needs them)")(
       "export-matrices", po::value<std::string>(),
       "also write the a-set K, M, K_G (Matrix Market) and dofs.csv into this new directory")(
       "quiet,q", "no progress on stderr");
@@ -221,6 +225,17 @@ int runModes(const std::vector<std::string>& args) {
   }();
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
 
+  std::optional<synth::GeometricStiffnessReport> stiffReport;
+  if (c.boundary == synth::Boundary::Cantilever && !vm.count("no-geometric-stiffness")) {
+    if (!quiet) std::cerr << "flexdyn modes: geometric stiffness invariants (12 unit loads)\n";
+    stiffReport.emplace();
+    try {
+      c.geometricStiffness = synth::geometricStiffnessInvariants(model, g, a, c, &*stiffReport);
+    } catch (const synth::ModeExtractionError& e) { // name the deck
+      throw synth::ModeExtractionError(model.source + ": " + e.what());
+    }
+  }
+
   synth::ComplexModeReport spinReport;
   if (spin) {
     if (report.rigidBodyMotions > 0)
@@ -239,6 +254,7 @@ int runModes(const std::vector<std::string>& args) {
         if (!vm.count("spin-rate") && !vm.count("rforce")) // the modes at the last rate
           spin->spin.omega *= rates[rates.size() - 1];     // omega holds the unit axis
       }
+      if (c.boundary == synth::Boundary::Cantilever) spin->interfaceGrid = c.interfaceGrid;
       c.complexModes = synth::extractComplexModes(model, g, a, *spin, spinRequest, o.damping,
                                                   o.progress, &spinReport);
     } catch (const synth::ModeExtractionError& e) { // name the deck
@@ -276,6 +292,13 @@ int runModes(const std::vector<std::string>& args) {
             << " error " << report.maxBackwardError << "; " << report.solve.factorizations
             << " factorisations, " << report.solve.seconds << " s\n";
   printModeTable(std::cout, c);
+  if (stiffReport)
+    std::cout << "geometric stiffness invariants: 12 unit inertial loads x " << c.frequencyHz.size()
+              << " modes (axial force per unit load: tension up to " << stiffReport->maxTension
+              << ", compression up to " << stiffReport->maxCompression << "), "
+              << stiffReport->seconds << " s\n";
+  else if (c.boundary == synth::Boundary::Cantilever)
+    std::cout << "geometric stiffness invariants: not computed (--no-geometric-stiffness)\n";
   if (c.complexModes) printComplexSolve(std::cout, *c.complexModes, spinReport);
   printComplexModeTable(std::cout, c);
   if (c.campbell) {
