@@ -19,6 +19,8 @@ namespace flexdyn::synth {
 struct SpinOptions {
   fem::Spin spin;
   bool coriolis = true, softening = true, stiffening = true;
+  /// A cantilever's clamped grid: extractComplexModes then adds the interface coefficients.
+  std::optional<std::int64_t> interfaceGrid;
 };
 
 struct SpinningSystem {

@@ -1,0 +1,133 @@
+#pragma once
+// The spinning station, artificial G (report eq. 16-24 with the rigid-body eq. 1-2; docs/theory.md
+// "Spinning station"): a rigid station spinning nominally at omega_n about the system's centre of
+// mass, with flexible appendages fixed to it, each described by the complex modes of its
+// cantilever spinning at omega_n (synth::ComplexModes with its interface coefficients), in the
+// real coordinates Z1, Z2 of eq. 21-23.
+//
+// State y = [R_o (3, N), quaternion (w x y z, S -> N, 4), v_o (3, N), omega (3, S),
+//            {Z1_J, Z2_J} (2 N_J) ...].
+//
+// Appendage J (frame A = C_SJ, interface at h_J) sees, relative to the steady spin, the
+// interface acceleration da = alpha - alpha_s (alpha = [a_int; b'] in A axes) and the change of
+// the centrifugal field Sigma = b~b~ - b_s~b_s~ (b = C_SJ^T omega), so eq. 16's load is
+//   L = -M (D da + D_Sigma sigma),   sigma = the six entries of Sigma,
+// and each pair obeys (eq. 22-23, c_k = x_k^H L)
+//   Z1' = w Z2 + Im c,   Z2' = -w Z1 - g w Z2 + Re c.
+// Its load on the station (modal acceleration, Figure 5: minus the inertial force of its points)
+//   W = -M_rr alpha - D^T M D_Sigma sigma_tot - D^T (M q'' + G q' + K_c q),
+// with q, q', q'' from the modal expansion (q'' = sum 2 Re(i w x Y'), which carries the direct
+// term sum 2 w Re(x x^H) L: the appendage's inertia that the retained pairs make flexible).
+// Every term is linear in the rigid accelerations u' = [a_o; omega'] (S axes), so
+//   (M_station + sum E_J^T (M_rr - Lambda_J) E_J) u' = forces,
+// Lambda_J = 2 Re(Gamma^H diag(w) Gamma), Gamma = X^H M D: a constant matrix, factorised once.
+// The modal displacement load is the clamp reaction, steady + sum 2 Re(R_k Y_k). The level of
+// approximation is the report's: rigid motion exact, elastic coordinates linear about the steady
+// spin (products of the spin's perturbation with the elastic motion dropped).
+// derivatives() allocates nothing.
+
+#include "solve/CoupledSystem.hpp"
+#include "synth/ComponentModes.hpp"
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace flexdyn::solve {
+
+/// The rigid station: mass, centre of mass from O_B and inertia about it (S axes), nominal spin.
+struct SpinningStation {
+  std::string name = "station";
+  double mass = 0;
+  Eigen::Vector3d cg = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();     // about the centre of mass
+  Eigen::Vector3d nominalSpin = Eigen::Vector3d::Zero(); // omega_n, S axes, rad per time unit
+};
+
+/// A fixed appendage: its component (complex modes with interface coefficients), attachment
+/// point (S) and orientation C_SJ (component axes -> S), the pairs kept (0-based; empty: all).
+struct SpinningAppendage {
+  std::string name;
+  synth::ComponentModes component;
+  Eigen::Vector3d attach = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d Csj = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Index> pairs;
+};
+
+/// Accelerations and loads at one time (S axes; moments about each interface point).
+struct SpinningSnapshot {
+  Eigen::Matrix<double, 6, 1> acceleration; // [v_o' (N); omega' (S)]
+  std::vector<Wrench> modalAcceleration, modalDisplacement;
+  std::vector<Wrench> forces;
+};
+
+class ArtificialGravitySystem {
+public:
+  /// Throws CoupledSystemError naming the appendage when its modes were computed at another
+  /// spin (rate, axis, or an axis that does not pass through the system's centre of mass), have
+  /// no interface coefficients, or the coupled mass matrix is singular.
+  ArtificialGravitySystem(SpinningStation station, std::vector<SpinningAppendage> appendages,
+                          std::vector<StationForce> forces);
+
+  Eigen::Index stateSize() const { return n_; }
+  std::size_t appendageCount() const { return parts_.size(); }
+  const std::string& appendageName(std::size_t j) const { return parts_.at(j).name; }
+  Eigen::Index pairCount(std::size_t j) const { return parts_.at(j).N; }
+  /// Offset of appendage j's Z1 in the state (its Z2 follow the N Z1).
+  Eigen::Index modalOffset(std::size_t j) const { return parts_.at(j).z; }
+  /// Steady spin about the system's centre of mass, which is at the origin of N at rest: identity
+  /// attitude, omega = omega_n, Z = 0.
+  Eigen::VectorXd steadyState() const;
+  /// Centre of mass of the whole system from O_B (S axes, undeformed).
+  const Eigen::Vector3d& systemCentreOfMass() const { return cSys_; }
+
+  /// y' = F(t, y); no heap allocation.
+  EvaluationStatus derivatives(double t, const double* y, double* ydot);
+  EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, SpinningSnapshot& out);
+
+private:
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  struct Part {
+    std::string name;
+    Eigen::Index N = 0, z = 0; // pairs, offset of Z1 in y
+    Eigen::Matrix3d Csj;
+    Eigen::Vector3d h;
+    Matrix6d E;                       // alpha = E u' + e(omega)
+    Matrix6d Mrr, Lambda, Psig, Lsig; // D^T M D, 2 Re(G^H w G), D^T M D_Sigma, 2 Re(G^H w G_Sigma)
+    Vector6d alphaS;                  // steady interface acceleration (A axes)
+    Eigen::Vector3d bS;               // steady spin, A axes
+    Eigen::VectorXd w, g;             // frequencies (rad per time unit), damping
+    Eigen::MatrixXcd GammaD, GammaS;  // N x 6: x^H M D, x^H M D_Sigma
+    Eigen::Matrix<double, 6, Eigen::Dynamic> WZ, RZ; // loads per [Z1; Z2]: modal acc., reaction
+    Vector6d steady;                                 // steady clamp reaction (A axes)
+    Eigen::Vector3d spinPoint;                       // a point of its modes' spin axis, S axes
+    double size = 0; // largest distance of its grids from the interface
+    // Work storage.
+    Vector6d alpha, da, e, w0, sigma, sigmaTot;
+    Eigen::VectorXd cRe, cIm;
+  };
+
+  /// Rigid accelerations and every part's alpha (work storage) at (t, y).
+  EvaluationStatus evaluate(double t, const double* y);
+  static Eigen::Matrix<double, 6, 1> sigmaOf(const Eigen::Matrix3d& S);
+
+  std::string stationName_;
+  Eigen::Index n_ = 13;
+  double massS_ = 0;
+  Eigen::Vector3d cS_, omegaN_, cSys_;
+  Eigen::Matrix3d Io_; // station inertia about O_B
+  Matrix6d Meff_;
+  Eigen::LDLT<Matrix6d> meffLdlt_;
+  std::vector<Part> parts_;
+  struct Force {
+    StationForce spec;
+  };
+  std::vector<Force> forces_;
+  // Work storage.
+  Eigen::Matrix3d C0_;
+  Vector6d ud_, rhs_;
+  Eigen::Vector3d omega_;
+};
+
+} // namespace flexdyn::solve

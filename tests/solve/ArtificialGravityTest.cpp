@@ -1,0 +1,224 @@
+// The spinning station (artificial G): the report's Figure 19 (a very large spinning centre with
+// the eq. 40 mass appendage under a step force) against the simultaneous solution of eq. 40, the
+// two load methods against each other with every pair retained, the steady spin as an
+// equilibrium, and the inputs it refuses.
+#include "solve/ArtificialGravitySystem.hpp"
+
+#include "fem/ConstrainedSystem.hpp"
+#include "fem/DeckReader.hpp"
+#include "synth/ComponentModeBuilder.hpp"
+#include "synth/SpinningSystem.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+#include <sstream>
+
+using namespace flexdyn;
+using Eigen::Index;
+using Eigen::Vector3d;
+
+namespace {
+
+/// The deck's component with its complex modes at spin omega e_z about the root (grid 1).
+synth::ComponentModes spinningComponent(const std::string& deck, double omega, bool stiffening,
+                                        int pairs) {
+  const fem::Model model = fem::readDeckText(deck, "appendage.bdf");
+  const fem::StructuralMatrices g = fem::assemble(model);
+  synth::ModeExtractionOptions o;
+  o.component = "appendage";
+  o.nmodes = pairs;
+  o.spcSet = 1;
+  const fem::ConstrainedSystem a = synth::constrainForModes(model, g, o);
+  synth::ComponentModes c = synth::extractComponentModes(model, g, a, o);
+  synth::SpinOptions s;
+  s.spin.omega = Vector3d(0, 0, omega);
+  s.stiffening = stiffening;
+  s.interfaceGrid = 1;
+  c.complexModes =
+      synth::extractComplexModes(model, g, a, s, eig::ModeRequest::lowest(pairs), 0.0, {});
+  return c;
+}
+
+// Eq. 40: M1 = 3 kg at r1 = 2 m, AE/r1 = 500 N/m, 12EI/r1^3 = 120 N/m (data/decks/eq40_...).
+constexpr double kM1 = 3.0, kR1 = 2.0, kK1 = 500.0, kK2 = 120.0, kW = 4.0;
+const std::string kEq40 = "$ flexdyn units: length=m mass=kg time=s force=N\n"
+                          "GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nMAT1,1,1000.,,0.3,0.\n"
+                          "PBAR,1,1,1.,0.08,0.08,0.1\nCBAR,1,1,1,2,0.,1.,0.\nCONM2,2,2,,3.\n"
+                          "SPC1,1,123456,1\nSPC1,1,3456,2\n";
+
+/// A 6-element coupled-mass cantilever along x from grid 2, hung on grid 1 by a massless stub (so
+/// the clamped grid carries no mass of its own and the two load methods can agree exactly).
+std::string beamDeck() {
+  std::ostringstream d;
+  d << "$ flexdyn units: length=m mass=kg time=s force=N\nPARAM,COUPMASS,1\n"
+    << "MAT1,1,2.e5,,0.3,1.\nMAT1,2,2.e7,,0.3,0.\n"
+    << "PBAR,1,1,0.01,1.e-4,2.e-4,1.e-4\nPBAR,2,2,0.01,1.e-4,2.e-4,1.e-4\n"
+    << "GRID,1,,0.,0.,0.\n";
+  for (int i = 0; i <= 6; ++i) d << "GRID," << i + 2 << ",," << 0.05 + 0.5 * i << ",0.,0.\n";
+  d << "CBAR,1,2,1,2,0.,1.,0.\n";
+  for (int i = 0; i < 6; ++i)
+    d << "CBAR," << i + 2 << ",1," << i + 2 << "," << i + 3 << ",0.,1.,0.\n";
+  d << "SPC1,1,123456,1\n";
+  return d.str();
+}
+
+/// Fixed-step classical Runge-Kutta on the system, with a callback after every step.
+template <class F>
+void integrate(solve::ArtificialGravitySystem& sys, Eigen::VectorXd& y, double dt, int steps,
+               F&& after) {
+  const Index n = y.size();
+  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), tmp(n);
+  double t = 0;
+  for (int s = 0; s < steps; ++s) {
+    ASSERT_EQ(sys.derivatives(t, y.data(), k1.data()), solve::EvaluationStatus::Ok);
+    tmp = y + 0.5 * dt * k1;
+    ASSERT_EQ(sys.derivatives(t + 0.5 * dt, tmp.data(), k2.data()), solve::EvaluationStatus::Ok);
+    tmp = y + 0.5 * dt * k2;
+    ASSERT_EQ(sys.derivatives(t + 0.5 * dt, tmp.data(), k3.data()), solve::EvaluationStatus::Ok);
+    tmp = y + dt * k3;
+    ASSERT_EQ(sys.derivatives(t + dt, tmp.data(), k4.data()), solve::EvaluationStatus::Ok);
+    y += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t += dt;
+    after(t, y);
+  }
+}
+
+solve::StationForce stepForce(const Vector3d& f) {
+  solve::StationForce s;
+  s.force = f;
+  s.history = solve::ForceHistory::parse("step:1");
+  return s;
+}
+
+} // namespace
+
+TEST(ArtificialGravity, Figure19LoadsMatchTheSimultaneousSolutionOfEq40) {
+  // A centre of 1e9 M1 spinning at 4 rad/s about z through its centre of mass; the eq. 40 mass
+  // attached there; a step force in station y gives the centre R''_o2 = a0 (eq. 40's input).
+  const double Mc = 1e9 * kM1, a0 = 0.1;
+  solve::SpinningStation st;
+  st.mass = Mc;
+  st.inertia = 1e12 * Eigen::Matrix3d::Identity();
+  st.nominalSpin = Vector3d(0, 0, kW);
+  solve::SpinningAppendage ap;
+  ap.name = "mass";
+  ap.component = spinningComponent(kEq40, kW, false, 2); // eq. 40 has no centrifugal tension
+  solve::ArtificialGravitySystem sys(st, {ap}, {stepForce(Vector3d(0, Mc * a0, 0))});
+
+  // Eq. 40 directly: s' = A s + b, s = [U; U'], solved as s(t) = A^-1 (e^{At} - I) b by the
+  // eigen-decomposition of the 4 x 4 A (independent of flexdyn's complex modes).
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  A(0, 2) = A(1, 3) = 1;
+  A(2, 0) = -(kK1 - kM1 * kW * kW) / kM1;
+  A(3, 1) = -(kK2 - kM1 * kW * kW) / kM1;
+  A(2, 3) = 2 * kW; // -M^-1 G, G = [0 -2 M w; 2 M w 0]
+  A(3, 2) = -2 * kW;
+  const Eigen::Vector4d b(0, 0, 0, -a0); // M^-1 [0; -M1 R''_o2]
+  Eigen::EigenSolver<Eigen::Matrix4d> es(A);
+  const Eigen::Matrix4cd V = es.eigenvectors(), Vi = V.inverse();
+  const Eigen::Vector4cd lam = es.eigenvalues();
+  const Eigen::Vector4d s0 = A.partialPivLu().solve(b);
+  auto reference = [&](double t) { // spring forces on the centre: k1 U1, k2 U2
+    const Eigen::Vector4cd e = (lam * t).array().exp();
+    const Eigen::Vector4d s = (V * e.asDiagonal() * Vi).real() * s0 - s0;
+    return Eigen::Vector2d(kK1 * s[0], kK2 * s[1]);
+  };
+
+  Eigen::VectorXd y = sys.steadyState();
+  solve::SpinningSnapshot snap;
+  ASSERT_EQ(sys.snapshot(0, y, snap), solve::EvaluationStatus::Ok);
+  // Steady pull M1 w^2 r1 outward, by both methods.
+  // (to 1e-9: the centre of mass sits 2e-9 m off the hub)
+  EXPECT_NEAR(snap.modalAcceleration[0].force.x(), kM1 * kW * kW * kR1, 1e-9 * 96);
+  EXPECT_NEAR(snap.modalDisplacement[0].force.x(), kM1 * kW * kW * kR1, 1e-9 * 96);
+  const Eigen::Vector2d steady(kM1 * kW * kW * kR1, 0);
+
+  double peak = 0, worstA = 0, worstD = 0;
+  integrate(sys, y, 2e-4, 25000, [&](double t, const Eigen::VectorXd& yt) {
+    ASSERT_EQ(sys.snapshot(t, yt, snap), solve::EvaluationStatus::Ok);
+    const Eigen::Vector2d ref = reference(t);
+    peak = std::max(peak, ref.norm());
+    const Eigen::Vector2d fa = snap.modalAcceleration[0].force.head<2>() - steady;
+    const Eigen::Vector2d fd = snap.modalDisplacement[0].force.head<2>() - steady;
+    worstA = std::max(worstA, (fa - ref).norm());
+    worstD = std::max(worstD, (fd - ref).norm());
+  });
+  EXPECT_GT(peak, 0.1);
+  EXPECT_LT(worstA, 1e-6 * peak) << "modal acceleration";
+  EXPECT_LT(worstD, 1e-6 * peak) << "modal displacement";
+}
+
+TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
+  // Every pair of the stubbed beam, spun at 1.5 rad/s (Coriolis and softening): the clamp
+  // reaction and the inertial sum are the same load (no mass at the clamped grid). With the
+  // centrifugal tension the two differ by D^T K_G q, the moment of the prestress under rigid
+  // rotation, which K_G of the undeformed geometry does not balance (docs/theory.md).
+  solve::SpinningStation st;
+  st.mass = 2.0;
+  st.cg = Vector3d(-0.3, 0, 0);
+  st.inertia = Eigen::Vector3d(0.5, 0.6, 0.7).asDiagonal();
+  st.nominalSpin = Vector3d(0, 0, 1.5);
+  solve::SpinningAppendage ap;
+  ap.name = "beam";
+  ap.component = spinningComponent(beamDeck(), 1.5, false, 42);
+  ASSERT_EQ(ap.component.complexModes->frequencyHz.size(), 42);
+  // The component spins about its root at O_B: put the system's centre of mass there.
+  const synth::RigidProperties& r = ap.component.rigid;
+  st.cg = Vector3d(-r.mass * r.cg.x() / st.mass, 0, 0);
+  solve::ArtificialGravitySystem sys(st, {ap}, {stepForce(Vector3d(0.2, 0.5, 0.3))});
+  EXPECT_LT(sys.systemCentreOfMass().norm(), 1e-12);
+
+  Eigen::VectorXd y = sys.steadyState();
+  Eigen::VectorXd yd(y.size());
+  solve::ArtificialGravitySystem rest(st, {ap}, {});
+  ASSERT_EQ(rest.derivatives(0, y.data(), yd.data()), solve::EvaluationStatus::Ok);
+  EXPECT_LT(yd.tail(y.size() - 13).norm(), 1e-12) << "the steady spin is an equilibrium";
+  EXPECT_LT(yd.segment<3>(10).norm(), 1e-12);
+
+  // The identity holds at any state: random elastic coordinates, rates off the nominal spin.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  solve::SpinningSnapshot snap;
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd yt = y;
+    for (Index i = 13; i < yt.size(); ++i) yt[i] = 1e-3 * u(rng);
+    yt.segment<3>(10) += 0.05 * Vector3d(u(rng), u(rng), u(rng));
+    ASSERT_EQ(sys.snapshot(0.1, yt, snap), solve::EvaluationStatus::Ok);
+    const auto& a = snap.modalAcceleration[0];
+    const auto& d = snap.modalDisplacement[0];
+    Eigen::Matrix<double, 6, 1> ea, ed;
+    ea << a.force, a.moment;
+    ed << d.force, d.moment;
+    // Measured 5e-8: the pairs up to 1e4 rad/s carry their backward errors times w^2.
+    EXPECT_LT((ea - ed).norm(), 1e-6 * ed.norm()) << "trial " << trial << "\n"
+                                                  << ea.transpose() << "\n"
+                                                  << ed.transpose();
+  }
+}
+
+TEST(ArtificialGravity, ModesAtAnotherSpinAreRefusedByName) {
+  solve::SpinningStation st;
+  st.mass = 1e6;
+  st.inertia = 1e6 * Eigen::Matrix3d::Identity();
+  st.nominalSpin = Vector3d(0, 0, 5.0);
+  solve::SpinningAppendage ap;
+  ap.name = "mass";
+  ap.component = spinningComponent(kEq40, kW, false, 2);
+  try {
+    solve::ArtificialGravitySystem sys(st, {ap}, {});
+    FAIL() << "no error";
+  } catch (const solve::CoupledSystemError& e) {
+    EXPECT_NE(std::string(e.what()).find("appendage mass (component appendage): its complex "
+                                         "modes are at the spin (0, 0, 4)"),
+              std::string::npos)
+        << e.what();
+  }
+  st.nominalSpin = Vector3d(0, 0, kW);
+  ap.attach = Vector3d(0, 1, 0); // the root 1 m off the axis through the centre of mass
+  EXPECT_THROW(solve::ArtificialGravitySystem(st, {ap}, {}), solve::CoupledSystemError);
+  ap.attach.setZero();
+  ap.component.complexModes->interface.reset();
+  EXPECT_THROW(solve::ArtificialGravitySystem(st, {ap}, {}), solve::CoupledSystemError);
+}
