@@ -3,12 +3,53 @@
 #include "eigen/EigenError.hpp"
 #include "eigen/detail/MumpsLdlt.hpp"
 
+#include <cholmod.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 
 namespace flexdyn::eig {
+
+namespace {
+
+/// CHOLMOD's fill-reducing order (AMD or METIS, as for the LLᵀ of K) of the n × n block pattern
+/// (upper triangle, compressed columns), expanded to the 2n real form: block k eliminates
+/// variables 2p, 2p + 1 (p = perm[k]), which keeps each 2×2 block in one front. Empty on
+/// failure (MUMPS then orders by itself).
+std::vector<std::int64_t> blockOrder(Eigen::Index n, const std::vector<std::int64_t>& colPtr,
+                                     const std::vector<std::int64_t>& rowIdx, double& lnz) {
+  using Long = SuiteSparse_long;
+  std::vector<std::int64_t> perm2;
+  cholmod_common cm{};
+  cholmod_l_start(&cm);
+  cm.print = 0;
+  cm.supernodal = CHOLMOD_SIMPLICIAL; // only the ordering and column counts are needed
+  cholmod_sparse* A = cholmod_l_allocate_sparse(n, n, static_cast<std::size_t>(colPtr[n]), true,
+                                                true, 1, CHOLMOD_PATTERN, &cm);
+  if (A) {
+    std::copy(colPtr.begin(), colPtr.end(), static_cast<Long*>(A->p));
+    std::copy(rowIdx.begin(), rowIdx.end(), static_cast<Long*>(A->i));
+    cholmod_factor* L = cholmod_l_analyze(A, &cm);
+    if (L && cm.status >= CHOLMOD_OK) {
+      const auto* perm = static_cast<const Long*>(L->Perm);
+      perm2.resize(static_cast<std::size_t>(2 * n));
+      for (Eigen::Index k = 0; k < n; ++k) {
+        perm2[2 * k] = 2 * perm[k];
+        perm2[2 * k + 1] = 2 * perm[k] + 1;
+      }
+      lnz = cm.lnz;
+    }
+    cholmod_l_free_factor(&L, &cm);
+    cholmod_l_free_sparse(&A, &cm);
+  }
+  cholmod_l_finish(&cm);
+  return perm2;
+}
+
+} // namespace
 
 GyroscopicInertia::GyroscopicInertia(const Eigen::SparseMatrix<double>& K,
                                      const Eigen::SparseMatrix<double>& G,
@@ -39,6 +80,17 @@ GyroscopicInertia::GyroscopicInertia(const Eigen::SparseMatrix<double>& K,
   collect(M, 1);
   collect(G, 2);
   for (Eigen::Index j = 0; j < n_; ++j) cols[j][j]; // every diagonal block present
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::int64_t> perm2;
+  if (options_.reuseOrdering) {
+    std::vector<std::int64_t> bp(static_cast<std::size_t>(n_ + 1), 0), bi;
+    for (Eigen::Index j = 0; j < n_; ++j) {
+      for (const auto& entry : cols[j]) bi.push_back(entry.first);
+      bp[j + 1] = static_cast<std::int64_t>(bi.size());
+    }
+    perm2 = blockOrder(n_, bp, bi, blockFactorEntries_);
+  }
+  orderSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Scalar column 2j + t (t = 0 real, 1 imaginary part) holds, for block rows i ≤ j:
   //   t = 0: (2i, 2j) = A_ij, (2i+1, 2j) = B_ij
   //   t = 1: (2i, 2j+1) = −B_ij, (2i+1, 2j+1) = A_ij      (rows ≤ column only)
@@ -77,10 +129,18 @@ GyroscopicInertia::GyroscopicInertia(const Eigen::SparseMatrix<double>& K,
   spectralScale_ = std::isfinite(qmin) ? 1e-8 * std::sqrt(qmin) : 1.0;
   values_.assign(kPart_.size(), 0.0);
   ldlt_ = std::make_unique<detail::MumpsLdlt>(N, colPtr_.data(), rowIdx_.data(), values_.data(),
-                                              nullptr);
+                                              perm2.empty() ? nullptr : perm2.data());
 }
 
 GyroscopicInertia::~GyroscopicInertia() = default;
+
+double GyroscopicInertia::analyseSeconds() const {
+  return orderSeconds_ + ldlt_->analyseSeconds();
+}
+
+double GyroscopicInertia::factorEntries() const {
+  return ldlt_->factored() ? ldlt_->factorEntries() : 0.0;
+}
 
 Eigen::Index GyroscopicInertia::negativeCount(double omega) {
   const double step = options_.shiftPerturbation * std::max(std::abs(omega), spectralScale_);

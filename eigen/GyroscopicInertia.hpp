@@ -4,8 +4,10 @@
 //
 // H = A + iB (A symmetric, B skew) has the eigenvalues of the real symmetric 2n matrix
 // [A −B; B A], each twice. It is stored interleaved (Re x_0, Im x_0, Re x_1, …): the pattern of
-// K ∪ M ∪ G with 2×2 blocks, analysed once (MUMPS, its own ordering) and refactorised per ω by
-// the multifrontal LDLᵀ of detail::MumpsLdlt; negatives / 2 is the count.
+// K ∪ M ∪ G with 2×2 blocks, analysed once and refactorised per ω by the multifrontal LDLᵀ of
+// detail::MumpsLdlt; negatives / 2 is the count. The elimination order is CHOLMOD's
+// fill-reducing order of the n × n block pattern expanded ⊗2 (each 2×2 block stays in one front:
+// the fill of the n-size LLᵀ times four), or MUMPS's own with reuseOrdering = false.
 #pragma once
 
 #include "eigen/ShiftInvertOperator.hpp"
@@ -42,6 +44,10 @@ public:
   double omegaUsed() const { return omegaUsed_; } ///< ω of the last count (after perturbation)
   int perturbations() const { return perturbations_; }
   int factorizations() const { return factorizations_; }
+  /// Ordering and MUMPS analysis (done at the first count), seconds.
+  double analyseSeconds() const;
+  /// Entries of the LDLᵀ factors of the last count (MUMPS INFOG(29)); 0 before.
+  double factorEntries() const;
   Eigen::Index rows() const { return n_; } ///< n (the real form has 2n rows)
 
 private:
@@ -54,6 +60,8 @@ private:
   FactorStatus status_ = FactorStatus::NotFactorized;
   double omegaUsed_ = 0.0;
   double spectralScale_ = 1.0;
+  double orderSeconds_ = 0.0;
+  double blockFactorEntries_ = 0.0; // nnz(L) of the n-size block pattern (CHOLMOD's count)
   int perturbations_ = 0;
   int factorizations_ = 0;
 };

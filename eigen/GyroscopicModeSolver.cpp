@@ -19,6 +19,15 @@ using Index = Eigen::Index;
 using C = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+using Clock = std::chrono::steady_clock;
+
+std::string seconds(Clock::time_point t0) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::chrono::duration<double>(Clock::now() - t0).count();
+  return s.str();
+}
+
 std::string fmt(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -181,16 +190,36 @@ struct GyroscopicSession {
     return v / v.norm();
   }
 
-  /// OP² z / θ² (complex z, real OP): removes the null(M) part of a Ritz vector.
-  Eigen::VectorXcd purify(const Eigen::VectorXcd& z, C theta) {
-    Eigen::VectorXd a = z.real(), b = z.imag(), t(N);
-    for (int k = 0; k < 2; ++k) {
-      apply(a.data(), t.data());
-      a = t;
-      apply(b.data(), t.data());
-      b = t;
+  /// Y = OP X for the columns of X (N × m): one block solve with the factor of K.
+  void applyBlock(const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
+    const Index m = X.cols();
+    Eigen::MatrixXd R = s.M_ * X.bottomRows(n);
+    R.noalias() += s.G_ * X.topRows(n);
+    Eigen::MatrixXd S(n, m);
+    s.op_.performOp(R.data(), S.data(), m);
+    Y.resize(N, m);
+    Y.topRows(n) = -S;
+    Y.bottomRows(n) = X.topRows(n);
+    res.operatorApplications += static_cast<int>(m);
+  }
+
+  /// x parts of OP² z_j / θ_j² (complex z, real OP): removes the null(M) part of the Ritz
+  /// vectors, all of them in two block applications (real and imaginary parts as columns).
+  std::vector<Eigen::VectorXcd> purify(const Eigen::MatrixXcd& Z, const std::vector<C>& theta) {
+    const Index k = Z.cols();
+    std::vector<Eigen::VectorXcd> x;
+    if (k == 0) return x;
+    Eigen::MatrixXd A(N, 2 * k), B;
+    for (Index j = 0; j < k; ++j) {
+      A.col(2 * j) = Z.col(j).real();
+      A.col(2 * j + 1) = Z.col(j).imag();
     }
-    return (a.cast<C>() + C(0, 1) * b.cast<C>()) / (theta * theta);
+    applyBlock(A, B);
+    applyBlock(B, A);
+    for (Index j = 0; j < k; ++j)
+      x.push_back((A.col(2 * j).head(n).cast<C>() + C(0, 1) * A.col(2 * j + 1).head(n).cast<C>()) /
+                  (theta[j] * theta[j]));
+    return x;
   }
 
   /// One deflated Arnoldi run for `pairs` more pairs; new candidates merged into `held`.
@@ -209,6 +238,7 @@ struct GyroscopicSession {
     buildDeflation();
     const Eigen::VectorXd start = startVector();
     const detail::RealOperator opFn = [this](const double* x, double* y) { applyDeflated(x, y); };
+    const auto t0 = Clock::now();
     const detail::ArnoldiRun ar =
         detail::runArnoldi(N, opFn, nev, ncv, opt.tolerance, opt.maxIterations, start);
     ++runIndex;
@@ -216,19 +246,25 @@ struct GyroscopicSession {
     log("Arnoldi run " + std::to_string(runIndex) + ": nev = " + std::to_string(nev) +
         ", ncv = " + std::to_string(ncv) + ", " + std::to_string(ar.converged) +
         " converged, info = " + std::to_string(ar.info) + ", " +
-        std::to_string(ar.operatorApplications) + " applications");
+        std::to_string(ar.operatorApplications) + " applications, " + seconds(t0) + " s");
     if (ar.info < 0 || ar.extractInfo < 0) return -1;
+    const auto t1 = Clock::now();
     const double thetaMax = ar.converged > 0 ? ar.eigenvalues.cwiseAbs().maxCoeff() : 0.0;
     std::vector<GyroscopicCandidate> fresh;
-    std::vector<C> sAll;
-    std::vector<Eigen::VectorXcd> xAll;
+    std::vector<C> sAll, thetas;
+    std::vector<Index> cols;
     for (int j = 0; j < ar.converged; ++j) {
       const C th = ar.eigenvalues(j);
       if (!(std::abs(th) > 1e-10 * thetaMax) || th.imag() > 0.0) continue; // Im s ≥ 0 only
-      const Eigen::VectorXcd z = purify(ar.vectors.col(j), th);
+      cols.push_back(j);
+      thetas.push_back(th);
       sAll.push_back(1.0 / th);
-      xAll.push_back(z.head(n));
     }
+    Eigen::MatrixXcd Z(N, static_cast<Index>(cols.size()));
+    for (std::size_t q = 0; q < cols.size(); ++q)
+      Z.col(static_cast<Index>(q)) = ar.vectors.col(cols[q]);
+    const std::vector<Eigen::VectorXcd> xAll = purify(Z, thetas);
+    Z.resize(0, 0);
     for (std::size_t j = 0; j < sAll.size(); ++j) {
       GyroscopicCandidate c{sAll[j], xAll[j], {}};
       // Partner −s̄ (its conjugate is the right vector at −s: the left vector of s).
@@ -250,6 +286,8 @@ struct GyroscopicSession {
       if (tmp.signature(q) == 0) c.partner = tmp.leftShapes.col(q);
       held.push_back(std::move(c));
     }
+    log("refinement (purification, Rayleigh quotients, Rayleigh-Ritz): " +
+        std::to_string(held.size()) + " pairs held, " + seconds(t1) + " s");
     return static_cast<int>(held.size()) - static_cast<int>(before);
   }
 
@@ -264,12 +302,16 @@ struct GyroscopicSession {
   }
 
   Index count(double w) {
+    const auto t0 = Clock::now();
     if (!s.inertia_) s.inertia_ = std::make_unique<GyroscopicInertia>(s.K_, s.G_, s.M_, opt.factor);
     const int f0 = s.inertia_->factorizations();
     const Index c = s.inertia_->negativeCount(w);
     res.factorizations += s.inertia_->factorizations() - f0;
     log("inertia of H(omega) at omega = " + fmt(s.inertia_->omegaUsed()) + ": " +
-        (c >= 0 ? std::to_string(c) + " frequencies below" : std::string("failed")));
+        (c >= 0 ? std::to_string(c) + " frequencies below" : std::string("failed")) + ", " +
+        seconds(t0) + " s (2n = " + std::to_string(N) + " LDLt, " +
+        fmt(s.inertia_->factorEntries()) + " factor entries; ordering and analysis " +
+        fmt(s.inertia_->analyseSeconds()) + " s)");
     return c;
   }
 };
@@ -303,8 +345,14 @@ GyroscopicModeResult GyroscopicModeSolver::solve(const ModeRequest& request) {
                                     "mechanism modes); constrain them"));
   res.stiffnessNegatives = op_.negativeCount();
   const bool definite = res.stiffnessNegatives == 0;
-  ss.log(std::string("factor K: ") + toString(op_.factorKind()) + ", " +
-         std::to_string(res.stiffnessNegatives) + " negative eigenvalues");
+  {
+    std::ostringstream m;
+    m.precision(3);
+    m << "factor K: " << toString(op_.factorKind()) << ", " << res.stiffnessNegatives
+      << " negative eigenvalues, nnz(L) " << op_.factorNonzeros() << ", analysis "
+      << op_.analyseSeconds() << " s, factorisation " << op_.lastFactorSeconds() << " s";
+    ss.log(m.str());
+  }
 
   const double wLow = request.kind == Kind::Band ? toOmega(request.lowerHz) : 0.0;
   const double wMax = request.kind == Kind::Lowest ? kInf : toOmega(request.upperHz);
