@@ -55,9 +55,10 @@ Eigen::Matrix<double, 6, 1> ArtificialGravitySystem::sigmaOf(const Matrix3d& S) 
 
 ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
                                                  std::vector<SpinningAppendage> appendages,
-                                                 std::vector<StationForce> forces)
+                                                 std::vector<StationForce> forces,
+                                                 std::optional<WobbleDamper> damper)
     : stationName_(station.name), massS_(station.mass), cS_(station.cg),
-      omegaN_(station.nominalSpin) {
+      omegaN_(station.nominalSpin), damper_(std::move(damper)) {
   if (!(massS_ > 0) || !std::isfinite(massS_))
     throw CoupledSystemError(stationName_ + ": the station mass must be positive");
   if (!station.inertia.allFinite() || !station.cg.allFinite() || !omegaN_.allFinite())
@@ -193,6 +194,23 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     throw CoupledSystemError(stationName_ + ": the coupled rigid-body mass matrix is singular "
                                             "(a massless station whose appendages' retained "
                                             "pairs leave it no rigid inertia)");
+  if (damper_) {
+    const WobbleDamper& d = *damper_;
+    if (!(d.gimbalInertia > 0) || !std::isfinite(d.gimbalInertia))
+      throw CoupledSystemError("wobble damper: the gimbal inertia must be positive");
+    if (!(d.momentum >= 0) || !(d.spring >= 0) || !(d.damping >= 0) || !std::isfinite(d.momentum) ||
+        !std::isfinite(d.spring) || !std::isfinite(d.damping))
+      throw CoupledSystemError(
+          "wobble damper: momentum, spring and damping must be finite and >= 0");
+    if (!(rate > 0)) throw CoupledSystemError("wobble damper: the station has no spin axis");
+    axisN_ = axis;
+    const Vector3d t = d.momentumDirection - d.momentumDirection.dot(axis) * axis;
+    if (!(t.norm() > 1e-6 * d.momentumDirection.norm()))
+      throw CoupledSystemError("wobble damper: the wheel momentum must not lie on the spin axis");
+    e1_ = t.normalized();
+    e2_ = axisN_.cross(e1_);
+    n_ += 2;
+  }
   for (StationForce& f : forces) {
     if (f.grid)
       throw CoupledSystemError(stationName_ + ": a force at grid " + std::to_string(*f.grid) +
@@ -226,6 +244,10 @@ EvaluationStatus ArtificialGravitySystem::evaluate(double t, const double* y) {
     }
     rhs_.head<3>() += F;
     rhs_.tail<3>() += f.spec.point.cross(F) + T;
+  }
+  if (damper_) {
+    Vector3d h;
+    rhs_.tail<3>() += damperTorque(y, h);
   }
   for (Part& p : parts_) {
     const Vector3d b = p.Csj.transpose() * omega_;
@@ -276,9 +298,28 @@ EvaluationStatus ArtificialGravitySystem::derivatives(double t, const double* y,
       d2[k] = -p.w[k] * z1[k] - p.g[k] * p.w[k] * z2[k] + p.cRe[k];
     }
   }
+  if (damper_) { // J (alpha'' + n . omega') = -k alpha - c alpha' - n . (omega x h)
+    const WobbleDamper& d = *damper_;
+    Vector3d h;
+    damperTorque(y, h);
+    const double alpha = y[n_ - 2], rate = y[n_ - 1];
+    ydot[n_ - 2] = rate;
+    ydot[n_ - 1] =
+        (-d.spring * alpha - d.damping * rate - axisN_.dot(omega_.cross(h))) / d.gimbalInertia -
+        axisN_.dot(ud_.tail<3>());
+  }
   for (Index i = 0; i < n_; ++i)
     if (!std::isfinite(ydot[i])) return EvaluationStatus::NonFinite;
   return EvaluationStatus::Ok;
+}
+
+Eigen::Vector3d ArtificialGravitySystem::damperTorque(const double* y, Vector3d& h) const {
+  const WobbleDamper& d = *damper_;
+  const double alpha = y[n_ - 2], rate = y[n_ - 1];
+  h = d.momentum * (std::cos(alpha) * e1_ + std::sin(alpha) * e2_);
+  const double gimbal = d.spring * alpha + d.damping * rate + axisN_.dot(omega_.cross(h));
+  return -(omega_ + rate * axisN_).cross(h) -
+         d.gimbalInertia * (axisN_.dot(omega_) + rate) * omega_.cross(axisN_) + gimbal * axisN_;
 }
 
 EvaluationStatus ArtificialGravitySystem::snapshot(double t, const Eigen::VectorXd& y,
@@ -297,6 +338,11 @@ EvaluationStatus ArtificialGravitySystem::snapshot(double t, const Eigen::Vector
     const Vector6d wd = p.steady + p.RZ * Z;
     out.modalAcceleration.push_back({p.Csj * wa.head<3>(), p.Csj * wa.tail<3>()});
     out.modalDisplacement.push_back({p.Csj * wd.head<3>(), p.Csj * wd.tail<3>()});
+  }
+  out.damperTorque.setZero();
+  if (damper_) {
+    Vector3d h;
+    out.damperTorque = damperTorque(y.data(), h);
   }
   out.forces.clear();
   for (const Force& f : forces_) {

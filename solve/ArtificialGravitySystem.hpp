@@ -30,6 +30,7 @@
 #include "synth/ComponentModes.hpp"
 
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,32 @@ struct SpinningAppendage {
   std::vector<Eigen::Index> pairs;
 };
 
+/// Wobble damper (report eq. 28-29, Figure 10): a single-gimbal control moment gyro on the
+/// station whose gimbal axis is the nominal spin axis n; its wheel's momentum h (magnitude
+/// `momentum`) is normal to n, along `momentumDirection` (S axes) at gimbal angle 0. The gimbal
+/// (inertia J about n) is held by a torsion spring k and a viscous damper c. With
+/// h(alpha) = |h| (cos alpha e1 + sin alpha e2), e2 = n x e1, the gimbal obeys
+///   J (alpha'' + n . omega') = -k alpha - c alpha' - n . (omega x h)
+/// and the station receives minus the rate of change of the damper's momentum H = h + J (n .
+/// omega + alpha') n:
+///   T = -(omega + alpha' n) x h - J (n . omega + alpha') omega x n + (k alpha + c alpha'
+///       + n . (omega x h)) n,
+/// eq. 28's -(omega_s + alpha') x h with its spin-up part, eq. 29's -omega_T x h. The gimbal's
+/// mass is the station's (its mass properties include it). State: alpha, alpha' after the Z.
+struct WobbleDamper {
+  double momentum = 0;      // |h|, angular momentum
+  double gimbalInertia = 0; // J about the gimbal axis, > 0
+  double spring = 0;        // k >= 0, torque per radian
+  double damping = 0;       // c >= 0, torque per radian per time unit
+  Eigen::Vector3d momentumDirection = Eigen::Vector3d::UnitX(); // h at alpha = 0, S axes
+};
+
 /// Accelerations and loads at one time (S axes; moments about each interface point).
 struct SpinningSnapshot {
   Eigen::Matrix<double, 6, 1> acceleration; // [v_o' (N); omega' (S)]
   std::vector<Wrench> modalAcceleration, modalDisplacement;
   std::vector<Wrench> forces;
+  Eigen::Vector3d damperTorque = Eigen::Vector3d::Zero(); // on the station, S axes
 };
 
 class ArtificialGravitySystem {
@@ -67,7 +89,8 @@ public:
   /// spin (rate, axis, or an axis that does not pass through the system's centre of mass), have
   /// no interface coefficients, or the coupled mass matrix is singular.
   ArtificialGravitySystem(SpinningStation station, std::vector<SpinningAppendage> appendages,
-                          std::vector<StationForce> forces);
+                          std::vector<StationForce> forces,
+                          std::optional<WobbleDamper> damper = std::nullopt);
 
   Eigen::Index stateSize() const { return n_; }
   std::size_t appendageCount() const { return parts_.size(); }
@@ -78,6 +101,8 @@ public:
   /// Steady spin about the system's centre of mass, which is at the origin of N at rest: identity
   /// attitude, omega = omega_n, Z = 0.
   Eigen::VectorXd steadyState() const;
+  /// Offset of the wobble damper's gimbal angle (its rate follows); -1 without a damper.
+  Eigen::Index damperOffset() const { return damper_ ? n_ - 2 : -1; }
   /// Centre of mass of the whole system from O_B (S axes, undeformed).
   const Eigen::Vector3d& systemCentreOfMass() const { return cSys_; }
 
@@ -124,6 +149,10 @@ private:
     StationForce spec;
   };
   std::vector<Force> forces_;
+  std::optional<WobbleDamper> damper_;
+  Eigen::Vector3d axisN_, e1_, e2_; // the damper's gimbal axis and h at alpha = 0, 90 deg
+  /// The damper's torque on the station and its momentum h at the state (damper present).
+  Eigen::Vector3d damperTorque(const double* y, Eigen::Vector3d& h) const;
   // Work storage.
   Eigen::Matrix3d C0_;
   Vector6d ud_, rhs_;

@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -221,4 +222,118 @@ TEST(ArtificialGravity, ModesAtAnotherSpinAreRefusedByName) {
   ap.attach.setZero();
   ap.component.complexModes->interface.reset();
   EXPECT_THROW(solve::ArtificialGravitySystem(st, {ap}, {}), solve::CoupledSystemError);
+}
+
+namespace {
+
+/// Amplitude of the transverse rate's nutation over [t0, t1]: half its range in omega_x.
+struct Nutation {
+  std::vector<double> t, wx;
+  double momentumDrift = 0; // max |H(t) - H(0)| / |H(0)|, H the total angular momentum in N
+  double amplitude(double t0, double t1) const {
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t0 && t[i] <= t1) {
+        lo = std::min(lo, wx[i]);
+        hi = std::max(hi, wx[i]);
+      }
+    return 0.5 * (hi - lo);
+  }
+};
+
+/// A rigid station spinning at 1 rad/s about its major axis z (I = 600, 600, 1000), started with
+/// a transverse rate of 0.05 rad/s: the body-frame nutation frequency is (1000 - 600)/600 rad/s.
+Nutation nutate(const std::optional<solve::WobbleDamper>& damper, double duration,
+                double* linearTau = nullptr) {
+  solve::SpinningStation st;
+  st.mass = 100;
+  st.inertia = Eigen::Vector3d(600, 600, 1000).asDiagonal();
+  st.nominalSpin = Vector3d(0, 0, 1.0);
+  solve::ArtificialGravitySystem sys(st, {}, {}, damper);
+  Eigen::VectorXd y = sys.steadyState();
+  y[10] += 0.05;
+  Nutation n;
+  // No external torque: H = C_0 (I omega + h + J (n . omega + alpha') n) is constant (O_B is the
+  // centre of mass and the station does not translate), damped or not.
+  auto momentum = [&](const Eigen::VectorXd& yt) {
+    Vector3d H = st.inertia * yt.segment<3>(10);
+    if (damper) {
+      const double a = yt[sys.damperOffset()], ad = yt[sys.damperOffset() + 1];
+      const Vector3d e1 = damper->momentumDirection.normalized(), e2 = Vector3d::UnitZ().cross(e1);
+      H += damper->momentum * (std::cos(a) * e1 + std::sin(a) * e2) +
+           damper->gimbalInertia * (yt[12] + ad) * Vector3d::UnitZ();
+    }
+    return Vector3d(solve::CoupledSystem::attitude(yt.data()) * H);
+  };
+  const Vector3d H0 = momentum(y);
+  integrate(sys, y, 0.01, static_cast<int>(duration / 0.01),
+            [&](double t, const Eigen::VectorXd& yt) {
+              n.t.push_back(t);
+              n.wx.push_back(yt[10]);
+              n.momentumDrift = std::max(n.momentumDrift, (momentum(yt) - H0).norm() / H0.norm());
+            });
+  if (linearTau) { // the nutation pair of the Jacobian at the final (settled) state
+    const Index m = y.size();
+    Eigen::MatrixXd J(m, m);
+    Eigen::VectorXd f0(m), f1(m), yp = y;
+    sys.derivatives(duration, y.data(), f0.data());
+    for (Index j = 0; j < m; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(y[j]));
+      yp = y;
+      yp[j] += h;
+      sys.derivatives(duration, yp.data(), f1.data());
+      J.col(j) = (f1 - f0) / h;
+    }
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(J).eigenvalues();
+    double slowest = 0; // the least damped oscillatory pair near the nutation frequency
+    for (Index k = 0; k < m; ++k)
+      if (std::abs(ev[k].imag()) > 1e-3 && ev[k].real() < -1e-6) // not the attitude kinematics
+        slowest = slowest == 0 ? ev[k].real() : std::max(slowest, ev[k].real());
+    *linearTau = slowest < 0 ? -1 / slowest : 0;
+  }
+  return n;
+}
+
+} // namespace
+
+TEST(WobbleDamper, NutationDecaysWithTheDamperAndPersistsWithout) {
+  // Without a damper the torque-free axisymmetric body keeps its transverse rate (Euler).
+  const Nutation off = nutate(std::nullopt, 120);
+  EXPECT_NEAR(off.amplitude(100, 120), 0.05, 1e-6);
+  EXPECT_LT(off.momentumDrift, 1e-9);
+  solve::WobbleDamper d;
+  d.momentum = 20; // 2 % of the spin momentum
+  d.gimbalInertia = 1;
+  d.spring = 0.45; // gimbal frequency near the body-frame nutation frequency 0.667 rad/s
+  // With damping it decays exponentially; the time constant from the decay of the amplitude
+  // between two windows agrees with the nutation pair of the linearised system.
+  d.damping = 0.4;
+  double tauLinear = 0;
+  const Nutation on = nutate(d, 240, &tauLinear);
+  const double a1 = on.amplitude(40, 60), a2 = on.amplitude(100, 120);
+  ASSERT_GT(a1, a2);
+  const double tau = 60 / std::log(a1 / a2);
+  RecordProperty("time_constant_s", std::to_string(tau));
+  RecordProperty("time_constant_linearised_s", std::to_string(tauLinear));
+  std::cout << "wobble damper: nutation time constant " << tau << " s (linearised " << tauLinear
+            << " s)\n";
+  EXPECT_LT(on.amplitude(200, 240), 1e-3 * 0.05);
+  EXPECT_LT(on.momentumDrift, 1e-9); // the damper dissipates energy, not momentum
+  EXPECT_NEAR(tau, tauLinear, 0.1 * tauLinear);
+}
+
+TEST(WobbleDamper, BadParametersAreNamed) {
+  solve::SpinningStation st;
+  st.mass = 1;
+  st.inertia = Eigen::Matrix3d::Identity();
+  st.nominalSpin = Vector3d(0, 0, 1);
+  solve::WobbleDamper d;
+  d.gimbalInertia = 0;
+  EXPECT_THROW(solve::ArtificialGravitySystem(st, {}, {}, d), solve::CoupledSystemError);
+  d.gimbalInertia = 1;
+  d.momentumDirection = Vector3d(0, 0, 2); // on the spin axis
+  EXPECT_THROW(solve::ArtificialGravitySystem(st, {}, {}, d), solve::CoupledSystemError);
+  d.momentumDirection = Vector3d(1, 0, 0);
+  d.damping = -1;
+  EXPECT_THROW(solve::ArtificialGravitySystem(st, {}, {}, d), solve::CoupledSystemError);
 }
