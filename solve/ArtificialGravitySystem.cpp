@@ -186,6 +186,10 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     }
     p.alphaS.setZero();
     p.alphaS.head<3>() = p.Csj.transpose() * omegaN_.cross(omegaN_.cross(p.h - cSys_));
+    // The steady pull beyond the undeformed positions' (the centrifugal load of the steady
+    // deflection, a constant of the linearisation): stored pull minus the invariants' at rest.
+    const Matrix3d Bs = skew(p.bS);
+    p.deflected = p.steady - (-p.Mrr * p.alphaS - p.Psig * sigmaOf(Bs * Bs));
     Meff_ += p.E.transpose() * (p.Mrr - p.Lambda) * p.E;
   }
   meffLdlt_.compute(Meff_);
@@ -262,6 +266,7 @@ EvaluationStatus ArtificialGravitySystem::evaluate(double t, const double* y) {
     p.w0.noalias() -= p.Lambda * p.alphaS + p.Psig * p.sigmaTot;
     p.w0.noalias() += p.Lsig * p.sigma;
     p.w0.noalias() += p.WZ * Z;
+    p.w0 += p.deflected;
     rhs_.noalias() += p.E.transpose() * p.w0;
   }
   ud_ = meffLdlt_.solve(rhs_);
@@ -334,7 +339,7 @@ EvaluationStatus ArtificialGravitySystem::snapshot(double t, const Eigen::Vector
   for (const Part& p : parts_) {
     const Eigen::Map<const Eigen::VectorXd> Z(y.data() + p.z, 2 * p.N);
     const Vector6d wa = -p.Mrr * p.alpha - p.Psig * p.sigmaTot + p.Lambda * (p.alpha - p.alphaS) +
-                        p.Lsig * p.sigma + p.WZ * Z;
+                        p.Lsig * p.sigma + p.WZ * Z + p.deflected;
     const Vector6d wd = p.steady + p.RZ * Z;
     out.modalAcceleration.push_back({p.Csj * wa.head<3>(), p.Csj * wa.tail<3>()});
     out.modalDisplacement.push_back({p.Csj * wd.head<3>(), p.Csj * wd.tail<3>()});

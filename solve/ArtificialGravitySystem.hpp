@@ -126,8 +126,9 @@ private:
     Eigen::MatrixXcd GammaD, GammaS;  // N x 6: x^H M D, x^H M D_Sigma
     Eigen::Matrix<double, 6, Eigen::Dynamic> WZ, RZ; // loads per [Z1; Z2]: modal acc., reaction
     Vector6d steady;                                 // steady clamp reaction (A axes)
-    Eigen::Vector3d spinPoint;                       // a point of its modes' spin axis, S axes
-    double size = 0; // largest distance of its grids from the interface
+    Vector6d deflected;        // its part from the steady deflection (not in the Z)
+    Eigen::Vector3d spinPoint; // a point of its modes' spin axis, S axes
+    double size = 0;           // largest distance of its grids from the interface
     // Work storage.
     Vector6d alpha, da, e, w0, sigma, sigmaTot;
     Eigen::VectorXd cRe, cIm;

@@ -216,6 +216,22 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
       for (int ax = 0; ax < 3; ++ax) EP[static_cast<std::size_t>(ax)] = crossShapes(c, Psi, ax);
       for (int ax = 0; ax < 3; ++ax)
         p.gyro.push_back(Psi.transpose() * (c.mass * EP[static_cast<std::size_t>(ax)]));
+      const Eigen::MatrixXd D = synth::rigidBodyVectors(c.dofs, c.nodes, iface);
+      const Eigen::MatrixXd MD = c.mass * D;
+      for (int ax = 0; ax < 3; ++ax)
+        p.crossMomentum[static_cast<std::size_t>(ax)] =
+            MD.transpose() * EP[static_cast<std::size_t>(ax)];
+      p.armMomentum = Eigen::MatrixXd::Zero(3, 6 * p.n);
+      for (std::size_t i = 0; i < c.dofs.size(); ++i) { // translations of each grid, T1 first
+        if (c.dofs[i].component != 1 || i + 2 >= c.dofs.size() ||
+            c.dofs[i + 2].grid != c.dofs[i].grid || c.dofs[i + 2].component != 3)
+          continue;
+        const Eigen::Index r = static_cast<Eigen::Index>(i);
+        for (Eigen::Index k = 0; k < p.n; ++k)
+          for (int col = 0; col < 6; ++col)
+            p.armMomentum.col(6 * k + col) += Eigen::Vector3d(Psi.block<3, 1>(r, k))
+                                                  .cross(Eigen::Vector3d(MD.block<3, 1>(r, col)));
+      }
       for (int ax = 0; ax < 3; ++ax)
         for (int bx = 0; bx < 3; ++bx) // sum m Psi^T e~_a e~_b Psi = -(e~_a Psi)^T M (e~_b Psi)
           p.centrifugal.push_back(-EP[static_cast<std::size_t>(ax)].transpose() *
@@ -739,6 +755,25 @@ Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv
     E.noalias() += Lt * udS_.segment(p.mU, p.n);
   }
   const Eigen::Vector3d a = p.z.head<3>(), b = p.z.tail<3>();
+  if (motionDependent_ && p.n > 0 && &inv == &p.inv) {
+    // Terms of first order in xi, consistent with [G] and [B] (docs/theory.md): the momentum of
+    // b x w and the moment arm w of the rigid velocity, Delta = sum_a b_a X_a xi + [0; H(xi, z)],
+    // and its rate d/dt Delta (body axes) from z' = zd and xi'.
+    const Eigen::Map<const Eigen::VectorXd> xi(y + p.mU + 1, p.n), xid(y + nq_ + p.mU, p.n);
+    Vector6d dp = Vector6d::Zero(), ddp = Vector6d::Zero();
+    for (int ax = 0; ax < 3; ++ax) {
+      const Eigen::MatrixXd& X = p.crossMomentum[static_cast<std::size_t>(ax)];
+      dp.noalias() += b[ax] * (X * xi);
+      ddp.noalias() += zd[3 + ax] * (X * xi) + b[ax] * (X * xid);
+    }
+    for (Eigen::Index k = 0; k < p.n; ++k) {
+      const auto Hk = p.armMomentum.middleCols(6 * k, 6);
+      dp.tail<3>().noalias() += xi[k] * (Hk * p.z);
+      ddp.tail<3>().noalias() += xid[k] * (Hk * p.z) + xi[k] * (Hk * zd);
+    }
+    mom += dp;
+    E += ddp;
+  }
   E.head<3>() += b.cross(mom.head<3>());
   E.tail<3>() += b.cross(mom.tail<3>()) + a.cross(mom.head<3>());
   return {-E.head<3>(), -E.tail<3>()};

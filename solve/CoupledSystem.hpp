@@ -202,6 +202,11 @@ private:
     std::vector<ForceHistory> torque; // per hinge axis
     // [G], [B] invariants: sum m Psi^T e~_a Psi (3), sum m Psi^T e~_a e~_b Psi (9), n x n.
     std::vector<Eigen::MatrixXd> gyro, centrifugal;
+    // The interface load's terms of first order in xi (motion-dependent terms): D^T M e~_a Psi
+    // (6 x n, a = x, y, z: momentum of b x w) and h_kc = sum_g Psi_k,g x (M D_c)_g (3 x 6n:
+    // the moment arm w of the rigid velocity's momentum).
+    std::array<Eigen::MatrixXd, 3> crossMomentum;
+    Eigen::MatrixXd armMomentum;
     // Inertial load of the undeformed positions per b_j b_k (n x 6, loads 6..11 of
     // synth::GeometricStiffness) and the 12 geometric-stiffness invariants (spinStiffening).
     Eigen::MatrixXd fc;

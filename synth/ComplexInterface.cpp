@@ -59,7 +59,11 @@ ComplexInterface complexInterface(const fem::Model& model, const fem::Structural
   const int base = g.dofs.index(static_cast<int>(interfaceGrid), 1);
   E.middleRows(base, 6).setIdentity();
   out.reaction = -project(E, basic(K), x.shapes);
-  out.steadyLoad = D.transpose() * (B * s.load);
+  // The steady pull: the centrifugal load at the deflected positions, f_c - K_c u_s (the
+  // clamp's static reaction; K_G is internal).
+  Eigen::VectorXd f = s.load;
+  if (system.staticDisplacement.size() == f.size()) f -= s.Kc * system.staticDisplacement;
+  out.steadyLoad = D.transpose() * (B * f);
   return out;
 }
 

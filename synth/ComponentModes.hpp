@@ -76,7 +76,8 @@ struct Selection {
 /// interface grid, per unit complex coordinate Y_k (q = sum 2 Re(x_k Y_k)): with D the rigid-body
 /// vectors about the interface, `gyroscopic` = D^T G x_k, `softening` = D^T K_c x_k and
 /// `reaction` = -(K + K_G) x_k at the interface grid (the load the appendage puts on its support);
-/// `steadyLoad` = D^T f_c, the steady pull of the spinning appendage on its support.
+/// `steadyLoad` = D^T (f_c - K_c u_s), the steady pull of the spinning appendage on its support
+/// (the centrifugal load at its steadily deflected positions u_s).
 struct ComplexInterface {
   Eigen::Matrix<std::complex<double>, 6, Eigen::Dynamic> gyroscopic, softening, reaction;
   Eigen::Matrix<double, 6, 1> steadyLoad = Eigen::Matrix<double, 6, 1>::Zero();

@@ -217,8 +217,7 @@ ComponentModes ModalDatabase::readComponent(const std::string& name) const {
                        hasLink(root, "components") && hasLink(openChild(root, "components"), name);
   if (!present) {
     std::string known;
-    for (const std::string& n : listComponents())
-      known += (known.empty() ? "" : ", ") + n;
+    for (const std::string& n : listComponents()) known += (known.empty() ? "" : ", ") + n;
     throw ComponentError(
         path_.string(), "/components/" + name,
         "no such component (the database has: " + (known.empty() ? "none" : known) + ")");

@@ -96,6 +96,8 @@ SpinningSystem spinningSystem(const fem::Model& model, const fem::StructuralMatr
     out.staticDisplacement = a.T * staticSolve(K, a.M, fa);
     out.axialForces = fem::axialForces(model, g.dofs, out.staticDisplacement);
     K += congruence(a.T, fem::geometricStiffness(model, g.dofs, out.axialForces));
+  } else if (o.interfaceGrid && o.spin.rate() > 0) { // the steady deflection, for its pull
+    out.staticDisplacement = a.T * staticSolve(K, a.M, a.T.transpose() * s.load);
   }
   out.K = K;
   out.G = o.coriolis ? congruence(a.T, s.G) : SparseMatrix(a.M.rows(), a.M.cols());

@@ -25,7 +25,8 @@ struct SpinOptions {
 
 struct SpinningSystem {
   Eigen::SparseMatrix<double> K, G, M; // a-set: K', G, M
-  Eigen::VectorXd staticDisplacement;  // g-set, under the centrifugal load (stiffening on)
+  Eigen::VectorXd staticDisplacement;  // g-set, under the centrifugal load (stiffening on, or
+                                       // an interface grid given: its steady pull)
   std::map<int, double> axialForces;   // element id -> centrifugal tension (stiffening on)
 };
 
