@@ -173,6 +173,17 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
   Mst.bottomLeftCorner<3, 3>() = massS_ * skew(cS_);
   Mst.bottomRightCorner<3, 3>() = Io_;
   Meff_ = Mst;
+  // The steady pull beyond the undeformed positions' (the centrifugal load of the steady
+  // deflection, a constant of the linearisation): the stored pull minus the invariants' about the
+  // component's own spin axis. Its force is omega^2 times the deflection's first moment normal to
+  // the axis, which moves the system's centre of mass (and so the axis) with it.
+  for (Part& p : parts_) {
+    Vector6d alphaP = Vector6d::Zero();
+    alphaP.head<3>() = p.Csj.transpose() * omegaN_.cross(omegaN_.cross(p.h - p.spinPoint));
+    const Matrix3d Bs = skew(p.bS);
+    p.deflected = p.steady - (-p.Mrr * alphaP - p.Psig * sigmaOf(Bs * Bs));
+    if (rate > 0) cSys_ += p.Csj * p.deflected.head<3>() / (rate * rate * mass);
+  }
   for (Part& p : parts_) {
     if (rate > 0) {
       const double off = ((p.spinPoint - cSys_).cross(axis)).norm();
@@ -186,10 +197,6 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     }
     p.alphaS.setZero();
     p.alphaS.head<3>() = p.Csj.transpose() * omegaN_.cross(omegaN_.cross(p.h - cSys_));
-    // The steady pull beyond the undeformed positions' (the centrifugal load of the steady
-    // deflection, a constant of the linearisation): stored pull minus the invariants' at rest.
-    const Matrix3d Bs = skew(p.bS);
-    p.deflected = p.steady - (-p.Mrr * p.alphaS - p.Psig * sigmaOf(Bs * Bs));
     Meff_ += p.E.transpose() * (p.Mrr - p.Lambda) * p.E;
   }
   meffLdlt_.compute(Meff_);

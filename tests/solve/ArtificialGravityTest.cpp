@@ -130,11 +130,13 @@ TEST(ArtificialGravity, Figure19LoadsMatchTheSimultaneousSolutionOfEq40) {
   Eigen::VectorXd y = sys.steadyState();
   solve::SpinningSnapshot snap;
   ASSERT_EQ(sys.snapshot(0, y, snap), solve::EvaluationStatus::Ok);
-  // Steady pull M1 w^2 r1 outward, by both methods.
-  // (to 1e-9: the centre of mass sits 2e-9 m off the hub)
-  EXPECT_NEAR(snap.modalAcceleration[0].force.x(), kM1 * kW * kW * kR1, 1e-9 * 96);
-  EXPECT_NEAR(snap.modalDisplacement[0].force.x(), kM1 * kW * kW * kR1, 1e-9 * 96);
-  const Eigen::Vector2d steady(kM1 * kW * kW * kR1, 0);
+  // Steady pull outward, by both methods: the mass at its deflected radius r1 + u_s,
+  // (k1 - M1 w^2) u_s = M1 w^2 r1, pulls with k1 u_s = M1 w^2 (r1 + u_s) (to 1e-9: the centre
+  // of mass sits 2e-9 m off the hub).
+  const double us = kM1 * kW * kW * kR1 / (kK1 - kM1 * kW * kW), pull = kK1 * us;
+  EXPECT_NEAR(snap.modalAcceleration[0].force.x(), pull, 2e-9 * pull);
+  EXPECT_NEAR(snap.modalDisplacement[0].force.x(), pull, 2e-9 * pull);
+  const Eigen::Vector2d steady(pull, 0);
 
   double peak = 0, worstA = 0, worstD = 0;
   integrate(sys, y, 2e-4, 25000, [&](double t, const Eigen::VectorXd& yt) {
@@ -169,7 +171,8 @@ TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
   const synth::RigidProperties& r = ap.component.rigid;
   st.cg = Vector3d(-r.mass * r.cg.x() / st.mass, 0, 0);
   solve::ArtificialGravitySystem sys(st, {ap}, {stepForce(Vector3d(0.2, 0.5, 0.3))});
-  EXPECT_LT(sys.systemCentreOfMass().norm(), 1e-12);
+  // The centre of mass at O_B but for the beam's steady centrifugal stretch (about 1e-6 m).
+  EXPECT_LT(sys.systemCentreOfMass().norm(), 1e-5);
 
   Eigen::VectorXd y = sys.steadyState();
   Eigen::VectorXd yd(y.size());
