@@ -245,6 +245,13 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
       }
       if (spinStiffening_)
         for (const Eigen::MatrixXd& k : gs->invariants) p.kg.push_back(retained(k, a.modes));
+      if (spinStiffening_)
+        for (const Eigen::MatrixXd& r : gs->reactions) {
+          Eigen::MatrixXd kept(6, p.n);
+          for (Eigen::Index k = 0; k < p.n; ++k)
+            kept.col(k) = r.col(a.modes[static_cast<std::size_t>(k)]);
+          p.kgReaction.push_back(kept);
+        }
       p.kgXi = Eigen::VectorXd::Zero(p.n);
     }
 
@@ -808,7 +815,22 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
            p.inv.Mz.diagonal().tail(p.n).array())
               .matrix();
     }
-    const Vector6d e = p.Lm.transpose() * c;
+    Vector6d e = p.Lm.transpose() * c;
+    if (spinStiffening_ && p.n > 0 && !p.kgReaction.empty()) {
+      // The centrifugal tension's part of the clamp reaction: sum_p lambda_p R_p xi, lambda as in
+      // the modal rows (the frame's accelerations, then the products b_j b_k).
+      const Eigen::Map<const Eigen::VectorXd> xi(y.data() + p.mU + 1, p.n);
+      Vector6d zd = interfaceMotion(p, udS_);
+      for (Eigen::Index k = 0; k < p.nh; ++k) zd.tail<3>() += p.g.col(k) * udS_[p.hU + k];
+      zd += p.zdv;
+      zd.head<3>() += p.z.tail<3>().cross(p.z.head<3>());
+      const Eigen::Vector3d b = p.z.tail<3>();
+      Vector6d bb;
+      bb << b[0] * b[0], b[1] * b[1], b[2] * b[2], b[0] * b[1], b[1] * b[2], b[2] * b[0];
+      for (int k = 0; k < 6; ++k)
+        e += zd[k] * (p.kgReaction[static_cast<std::size_t>(k)] * xi) +
+             bb[k] * (p.kgReaction[static_cast<std::size_t>(6 + k)] * xi);
+    }
     Wrench md{p.A * e.head<3>(), p.A * e.tail<3>()};
     Eigen::VectorXd torques(p.nh);
     for (Eigen::Index k = 0; k < p.nh; ++k) torques[k] = p.torque[static_cast<std::size_t>(k)](t);

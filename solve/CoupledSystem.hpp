@@ -211,7 +211,8 @@ private:
     // synth::GeometricStiffness) and the 12 geometric-stiffness invariants (spinStiffening).
     Eigen::MatrixXd fc;
     std::vector<Eigen::MatrixXd> kg;
-    Eigen::VectorXd kgXi; // work: K_hat_p xi
+    std::vector<Eigen::MatrixXd> kgReaction; // 6 x n per load: the tension's clamp reaction
+    Eigen::VectorXd kgXi;                    // work: K_hat_p xi
     // Work storage (sized once).
     Eigen::Matrix3d A;             // A_J = C_SJ C_J(theta), appendage -> S
     Eigen::Matrix<double, 3, 3> g; // hinge axes in appendage axes (columns, nh used)

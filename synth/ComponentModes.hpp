@@ -118,8 +118,11 @@ struct CampbellTable {
 /// give K_G,p and invariants[p] = Psi^T K_G,p Psi over every stored mode.
 struct GeometricStiffness {
   static constexpr int kLoads = 12;
-  std::vector<Eigen::MatrixXd> invariants;         // kLoads, each n_modes x n_modes (symmetric)
-  Eigen::MatrixXd modalLoads;                      // n_modes x kLoads: Psi^T f_p
+  std::vector<Eigen::MatrixXd> invariants; // kLoads, each n_modes x n_modes (symmetric)
+  Eigen::MatrixXd modalLoads;              // n_modes x kLoads: Psi^T f_p
+  /// kLoads, each 6 x n_modes: the load of K_G,p Psi on the support, -(K_G,p Psi) at the
+  /// interface grid (basic axes), so that the clamp reaction carries the tension's part.
+  std::vector<Eigen::MatrixXd> reactions;
   Eigen::Vector3d point = Eigen::Vector3d::Zero(); // the interface grid (basic), rho's origin
 };
 

@@ -81,8 +81,12 @@ GeometricStiffness geometricStiffnessInvariants(const fem::Model& model,
       rep.maxCompression = std::max(rep.maxCompression, -n);
     }
     const SparseMatrix KG = fem::geometricStiffness(model, g.dofs, N);
-    MatrixXd Kh = Psi.transpose() * (KG * Psi);
+    const MatrixXd KGPsi = KG * Psi;
+    MatrixXd Kh = Psi.transpose() * KGPsi;
     out.invariants.push_back(0.5 * (Kh + Kh.transpose()));
+    const MatrixXd basicRows = B * KGPsi; // the support holds -(K_G Psi) at the interface
+    out.reactions.push_back(
+        -basicRows.middleRows(g.dofs.index(static_cast<int>(*c.interfaceGrid), 1), 6));
   }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report) *report = rep;

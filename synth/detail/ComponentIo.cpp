@@ -278,6 +278,14 @@ void writeGeometricStiffness(const Object& parent, const GeometricStiffness& k,
   writeDataset(g, "invariants", v.data(), {GeometricStiffness::kLoads, n, n},
                u.M + "*shape^2/" + u.T + "^2" + per);
   writeMatrix(g, "modal_loads", k.modalLoads, u.M + "*" + u.L + "*shape/" + u.T + "^2" + per);
+  if (!k.reactions.empty()) {
+    std::vector<double> r;
+    for (const Eigen::MatrixXd& m : k.reactions)
+      for (Eigen::Index i = 0; i < m.rows(); ++i)
+        for (Eigen::Index j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
+    writeDataset(g, "reactions", r.data(), {GeometricStiffness::kLoads, 6, n},
+                 u.F + " (1-3), " + u.F + "*" + u.L + " (4-6) per unit shape" + per);
+  }
   writeDataset(g, "point", k.point.data(), {3}, u.L);
   g.h.close(g.at);
 }
@@ -298,6 +306,12 @@ GeometricStiffness readGeometricStiffness(const Object& parent, hsize_t nModes) 
     k.invariants.push_back(
         Eigen::Map<const RowMatrix>(inv.values.data() + p * nModes * nModes, n, n));
   k.modalLoads = readRows<GeometricStiffness::kLoads>(g, "modal_loads", nModes);
+  if (hasLink(g, "reactions")) { // older files have none: the reaction then lacks K_G's part
+    const Array<double> r = readDoubles(g, "reactions");
+    expectDims(r, {P, 6, nModes});
+    for (hsize_t p = 0; p < P; ++p)
+      k.reactions.push_back(Eigen::Map<const RowMatrix>(r.values.data() + p * 6 * nModes, 6, n));
+  }
   k.point = readVector(g, "point", 3);
   return k;
 }
@@ -417,6 +431,14 @@ void validate(const ComponentModes& c, const std::string& file) {
                "geometric_stiffness belongs to a cantilever component");
     ck.size(static_cast<Eigen::Index>(k->invariants.size()), GeometricStiffness::kLoads,
             "geometric_stiffness invariants (loads)");
+    ck.require(k->reactions.empty() ||
+                   static_cast<Eigen::Index>(k->reactions.size()) == GeometricStiffness::kLoads,
+               "geometric_stiffness reactions must have one matrix per load");
+    for (const Eigen::MatrixXd& m : k->reactions) {
+      ck.size(m.rows(), 6, "geometric_stiffness reactions rows");
+      ck.size(m.cols(), nModes, "geometric_stiffness reactions columns (n_modes)");
+      ck.require(allFinite(m), "geometric_stiffness reactions have non-finite values");
+    }
     for (const Eigen::MatrixXd& m : k->invariants) {
       ck.size(m.rows(), nModes, "geometric_stiffness invariants rows (n_modes)");
       ck.size(m.cols(), nModes, "geometric_stiffness invariants columns (n_modes)");

@@ -9,6 +9,7 @@
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckReader.hpp"
 #include "synth/ComponentModeBuilder.hpp"
+#include "synth/GeometricStiffnessInvariants.hpp"
 #include "synth/SpinningSystem.hpp"
 
 #include <cmath>
@@ -29,8 +30,9 @@ const std::string kEq40 = "$ flexdyn units: length=m mass=kg time=s force=N\n"
 
 /// The eq. 40 appendage: its real modes at rest and, with `spinning`, its complex modes at kW
 /// (Coriolis and softening, no stiffening: the zero-G solver's level without spin stiffening).
-synth::ComponentModes appendage(bool spinning) {
-  const fem::Model model = fem::readDeckText(kEq40, "eq40.bdf");
+synth::ComponentModes appendage(bool spinning, bool stiffening = false,
+                                const std::string& deck = kEq40) {
+  const fem::Model model = fem::readDeckText(deck, "eq40.bdf");
   const fem::StructuralMatrices g = fem::assemble(model);
   synth::ModeExtractionOptions o;
   o.component = "mass";
@@ -38,10 +40,11 @@ synth::ComponentModes appendage(bool spinning) {
   o.spcSet = 1;
   const fem::ConstrainedSystem a = synth::constrainForModes(model, g, o);
   synth::ComponentModes c = synth::extractComponentModes(model, g, a, o);
+  if (stiffening) c.geometricStiffness = synth::geometricStiffnessInvariants(model, g, a, c);
   if (spinning) {
     synth::SpinOptions s;
     s.spin.omega = Vector3d(0, 0, kW);
-    s.stiffening = false;
+    s.stiffening = stiffening;
     s.interfaceGrid = 1;
     c.complexModes =
         synth::extractComplexModes(model, g, a, s, eig::ModeRequest::lowest(2), 0.0, {});
@@ -77,7 +80,9 @@ solve::StationForce stepForce(const Vector3d& f) {
 
 } // namespace
 
-TEST(TwoFormulations, ArtificialGAndZeroGGiveTheSameInteractionLoads) {
+/// Runs both formulations from their steady states under the same step and returns the largest
+/// difference of the interaction forces' changes, by each method, relative to the peak.
+void compareFormulations(bool stiffening, const std::string& deck) {
   // A centre of 1e9 times the appendage, spinning at kW about z: the step force (station y,
   // through the centre of mass) translates it and barely turns it, so both solvers see the same
   // base acceleration and the same steady spin.
@@ -91,7 +96,7 @@ TEST(TwoFormulations, ArtificialGAndZeroGGiveTheSameInteractionLoads) {
   st.nominalSpin = Vector3d(0, 0, kW);
   solve::SpinningAppendage sa;
   sa.name = "mass";
-  sa.component = appendage(true);
+  sa.component = appendage(true, stiffening, deck);
   solve::ArtificialGravitySystem art(st, {sa}, {stepForce(F)});
   Eigen::VectorXd ya = art.steadyState();
 
@@ -103,10 +108,12 @@ TEST(TwoFormulations, ArtificialGAndZeroGGiveTheSameInteractionLoads) {
   sm.rigid.inertia = Ic * Eigen::Matrix3d::Identity();
   solve::AppendageInput ai;
   ai.model.name = "mass";
-  ai.model.component = std::make_shared<const synth::ComponentModes>(appendage(false));
+  ai.model.component =
+      std::make_shared<const synth::ComponentModes>(appendage(false, stiffening, deck));
   ai.model.modes = {0, 1};
   solve::CoupledOptions co;
   co.motionDependentTerms = true;
+  co.spinStiffening = stiffening;
   solve::CoupledSystem zero(sm, {ai}, {stepForce(F)}, {}, co);
   solve::CoupledSystem rest(sm, {ai}, {}, {}, co);
   Eigen::VectorXd yz = zero.restState();
@@ -165,4 +172,18 @@ TEST(TwoFormulations, ArtificialGAndZeroGGiveTheSameInteractionLoads) {
   EXPECT_GT(peak, 0.1);
   EXPECT_LT(worstAcc, 1e-6 * peak) << "modal acceleration";
   EXPECT_LT(worstDisp, 1e-6 * peak) << "modal displacement";
+}
+
+TEST(TwoFormulations, ArtificialGAndZeroGGiveTheSameInteractionLoads) {
+  // Coriolis and softening (the zero-G solver's motion-dependent terms).
+  compareFormulations(false, kEq40);
+}
+
+TEST(TwoFormulations, WithSpinStiffeningInBoth) {
+  // With the centrifugal tension: the zero-G invariants take it from K u = f, the complex modes
+  // from (K - Omega^2 M_c) u = f (docs/theory.md), which differ by M1 w^2 / k1 in relative terms;
+  // a radially stiff bar (AE/r1 = 5e8 N/m) makes that 1e-7, and the two then agree as before.
+  std::string stiff = kEq40;
+  stiff.replace(stiff.find("PBAR,1,1,1.,"), 12, "PBAR,1,1,1.e6,");
+  compareFormulations(true, stiff);
 }
