@@ -3,8 +3,8 @@
 #include "solve/detail/SolverSections.hpp"
 #include "solve/detail/TomlTable.hpp"
 #include "synth/ModalDatabase.hpp"
-#include "synth/Participation.hpp"
 #include "synth/ModalInvariants.hpp"
+#include "synth/Participation.hpp"
 #include "synth/StationBoundary.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -215,6 +215,7 @@ AppendageSpec readAppendage(TableReader& t, const std::filesystem::path& file) {
   a.attachGrid = t.optionalInteger("attach_grid");
   if (point) a.attachPoint = *t.optionalVector3("attach_point");
   if (auto o = t.optionalTable("orientation")) a.orientation = readOrientation(*o);
+  a.hingeAxesAt = t.at("hinge_axes");
   if (const toml::node* n = t.find("hinge_axes")) {
     const auto* arr = n->as_array();
     if (!arr) t.fail("hinge_axes", "expected a list of up to 3 axes ([[x, y, z], ...])");
@@ -414,6 +415,14 @@ Scenario readScenario(const std::filesystem::path& file) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return parseScenario(ss.str(), file);
+}
+
+std::vector<std::shared_ptr<const synth::ComponentModes>>
+readAppendageComponents(const Scenario& s) {
+  Databases dbs;
+  std::vector<std::shared_ptr<const synth::ComponentModes>> out;
+  for (const AppendageSpec& a : s.appendages) out.push_back(readComponent(dbs, a.ref, s));
+  return out;
 }
 
 Structure buildStructure(const Scenario& s) {

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -73,6 +74,7 @@ struct SimulationSpec {
   bool present = false;
   double duration = 0, outputInterval = 0;
   std::string integrator = "adams"; // "adams" | "bdf" | "newmark" | "generalized-alpha"
+  SourcePosition integratorAt;
   double rtol = 1e-8, atol = 1e-10, maxStep = 0, step = 0;
   double rhoInfinity = 0.8; // generalized-alpha
   std::int64_t massUpdateSteps = 0;
@@ -81,6 +83,18 @@ struct SimulationSpec {
   SourcePosition spinStiffeningAt;
   double summaryInterval = 0;
   SourcePosition at, durationAt;
+};
+
+/// [spin]: the artificial-G case (solve/ArtificialGravitySystem.hpp): a rigid station spinning
+/// steadily at rate about axis (S axes, through the system's centre of mass) with its appendages
+/// fixed, each described by its complex modes at that spin.
+struct SpinSpec {
+  bool present = false;
+  double rate = 0;                                                   // rad per time unit, > 0
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                   // unit, S axes
+  Eigen::Vector3d initialRatePerturbation = Eigen::Vector3d::Zero(); // added to omega, S axes
+  SourcePosition at, rateAt, axisAt;
+  Eigen::Vector3d omega() const { return rate * axis; }
 };
 
 /// [[force]]: force and/or torque at a station grid or point, scaled by a history.
@@ -153,7 +167,7 @@ struct AppendageSpec {
   Eigen::Vector3d attachPoint = Eigen::Vector3d::Zero();
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity(); // C_SJ: appendage axes -> S
   std::vector<Eigen::Vector3d> hingeAxes; // unit vectors in the attachment frame (0-3)
-  SourcePosition at, attachAt;
+  SourcePosition at, attachAt, hingeAxesAt;
   AppendageSolverSpec solver;
 };
 
@@ -179,6 +193,7 @@ struct Scenario {
   std::optional<LoadSpec> load;
   // Solver sections
   SimulationSpec simulation;
+  SpinSpec spin;
   std::vector<ForceSpec> forces;
   InitialSpec initial;
   std::vector<InternalLoadsSpec> internalLoads;
@@ -188,6 +203,12 @@ struct Scenario {
 Scenario readScenario(const std::filesystem::path& file);
 /// Same, from text; `file` names it in messages and anchors relative database paths.
 Scenario parseScenario(std::string_view text, const std::filesystem::path& file);
+
+/// Every appendage's component from its database (units checked, each database opened once),
+/// without building the linear assembly (the spinning station takes complex modes). Throws
+/// ScenarioError as buildStructure does.
+std::vector<std::shared_ptr<const synth::ComponentModes>>
+readAppendageComponents(const Scenario& scenario);
 
 /// The structural model of a scenario: the linear assembly and, when the scenario has a
 /// [load], its generalized force vector.

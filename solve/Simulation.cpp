@@ -58,8 +58,52 @@ const char* toString(SimulationStatus s) {
 
 namespace {
 
+/// A system with stateSize() and derivatives() as a first-order system.
+template <class System> class OdeOf : public FirstOrderSystem {
+public:
+  explicit OdeOf(System& s) : s_(s) {}
+  Eigen::Index stateSize() const override { return s_.stateSize(); }
+  EvaluationStatus derivatives(double t, const double* y, double* ydot) override {
+    return s_.derivatives(t, y, ydot);
+  }
+
+protected:
+  System& s_;
+};
+
+/// The zero-G coupled system.
+class CoupledOde final : public OdeOf<CoupledSystem> {
+public:
+  using OdeOf::OdeOf;
+  EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) override {
+    return s_.snapshot(t, y, out);
+  }
+  void holdMass(bool hold) override { s_.freezeMass(hold); }
+};
+
+/// The spinning station; its snapshot in Snapshot's terms.
+class SpinningOde final : public OdeOf<ArtificialGravitySystem> {
+public:
+  using OdeOf::OdeOf;
+  EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) override {
+    const EvaluationStatus st = s_.snapshot(t, y, work_);
+    if (st != EvaluationStatus::Ok) return st;
+    out.acceleration = work_.acceleration;
+    out.modalAcceleration = work_.modalAcceleration;
+    out.modalDisplacement = work_.modalDisplacement;
+    out.forces = work_.forces;
+    out.sections.assign(s_.appendageCount(), {});
+    out.sectionsModalDisplacement.assign(s_.appendageCount(), {});
+    out.hingeTorques.assign(s_.appendageCount(), Eigen::VectorXd());
+    return st;
+  }
+
+private:
+  SpinningSnapshot work_;
+};
+
 struct UserData {
-  CoupledSystem* system = nullptr;
+  FirstOrderSystem* system = nullptr;
   void* cvode = nullptr;
   int massUpdateSteps = 0;
   long lastUpdate = -1;
@@ -74,7 +118,7 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     CVodeGetNumSteps(u->cvode, &nst);
     const bool refresh = u->lastUpdate < 0 || nst - u->lastUpdate >= u->massUpdateSteps;
     if (refresh) u->lastUpdate = nst;
-    u->system->freezeMass(!refresh);
+    u->system->holdMass(!refresh);
   }
   const EvaluationStatus st =
       u->system->derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
@@ -110,7 +154,7 @@ void check(int flag, const char* what) {
 
 /// Output recording and failure reports shared by the integrators.
 struct Recorder {
-  CoupledSystem& system;
+  FirstOrderSystem& system;
   SimulationResult& res;
   EvaluationStatus record(double t, const Eigen::VectorXd& y) {
     Snapshot s;
@@ -151,7 +195,7 @@ struct Recorder {
   }
 };
 
-void runCvode(CoupledSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
+void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
               const std::vector<double>& times, Recorder& out) {
   SimulationResult& res = out.res;
   Cvode cv;
@@ -269,10 +313,9 @@ void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulati
   out.res.failedSteps = 0;
 }
 
-} // namespace
-
-SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
-                          const SimulationOptions& o) {
+/// The options' checks and the output times.
+std::vector<double> outputTimes(const SimulationOptions& o, const Eigen::VectorXd& y0,
+                                Eigen::Index stateSize) {
   if (!(o.duration > 0) || !std::isfinite(o.duration))
     throw std::invalid_argument("simulation duration must be > 0");
   if (o.outputInterval < 0 || !(o.rtol > 0) || !(o.atol > 0) || o.maxStep < 0 ||
@@ -288,14 +331,20 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
   if (o.integrator == IntegratorKind::GeneralizedAlpha &&
       !(o.rhoInfinity >= 0.0 && o.rhoInfinity <= 1.0))
     throw std::invalid_argument("generalized-alpha: rho_infinity must be in [0, 1]");
-  if (y0.size() != system.stateSize() || !y0.allFinite())
+  if (y0.size() != stateSize || !y0.allFinite())
     throw std::invalid_argument("initial state: wrong size or non-finite");
   const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
   const auto nOut = static_cast<long>(std::floor(o.duration / dt * (1 + 1e-12)));
   std::vector<double> times;
   for (long k = 0; k <= nOut; ++k) times.push_back(static_cast<double>(k) * dt);
   if (o.duration - times.back() > 1e-9 * o.duration) times.push_back(o.duration);
+  return times;
+}
 
+/// The output at t = 0, then the integrator `run` over `times`.
+template <class Run>
+SimulationResult integrate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
+                           const std::vector<double>& times, Run&& run) {
   SimulationResult res;
   res.time.reserve(times.size());
   res.states.reserve(times.size());
@@ -307,13 +356,35 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
     out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
     return res;
   }
-  if (fixedStep(o.integrator))
-    runNewmark(system, y0, o, times, out);
-  else
-    runCvode(system, y0, o, times, out);
+  run(out);
   res.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  system.freezeMass(false);
+  system.holdMass(false);
   return res;
+}
+
+} // namespace
+
+SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& o) {
+  const std::vector<double> times = outputTimes(o, y0, system.stateSize());
+  CoupledOde ode(system);
+  return integrate(ode, y0, times, [&](Recorder& out) {
+    if (fixedStep(o.integrator))
+      runNewmark(system, y0, o, times, out);
+    else
+      runCvode(ode, y0, o, times, out);
+  });
+}
+
+SimulationResult simulate(ArtificialGravitySystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& o) {
+  if (fixedStep(o.integrator))
+    throw std::invalid_argument(std::string("the spinning station is integrated by CVODE "
+                                            "(adams or bdf), not ") +
+                                toString(o.integrator));
+  const std::vector<double> times = outputTimes(o, y0, system.stateSize());
+  SpinningOde ode(system);
+  return integrate(ode, y0, times, [&](Recorder& out) { runCvode(ode, y0, o, times, out); });
 }
 
 } // namespace flexdyn::solve

@@ -7,9 +7,13 @@
 // generalized-alpha (solve/NewmarkIntegrator.hpp, the report's fixed interval): the step is the
 // given one shortened so that a whole number of steps fills each print interval; rtol/atol set
 // its Newton test.
+// The spinning station (solve/ArtificialGravitySystem.hpp) is integrated by the same CVODE
+// driver, over FirstOrderSystem; its snapshots fill Snapshot's rigid accelerations, interface
+// loads and forces.
 // Numerical failures come back as a status with the time and a message; no result ever holds
 // non-finite values.
 
+#include "solve/ArtificialGravitySystem.hpp"
 #include "solve/CoupledSystem.hpp"
 
 #include <Eigen/Dense>
@@ -58,8 +62,26 @@ struct SimulationResult {
   double wallSeconds = 0;
 };
 
+/// A first-order system y' = F(t, y) as the CVODE driver sees it.
+class FirstOrderSystem {
+public:
+  virtual ~FirstOrderSystem() = default;
+  virtual Eigen::Index stateSize() const = 0;
+  /// y' = F(t, y); no heap allocation.
+  virtual EvaluationStatus derivatives(double t, const double* y, double* ydot) = 0;
+  /// Accelerations and loads at an output time.
+  virtual EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) = 0;
+  /// mass_update_steps: hold the mass matrix (true) or refresh it at the next evaluation.
+  virtual void holdMass(bool) {}
+};
+
 /// Integrates from y0 at t = 0. Throws std::invalid_argument for bad options or a bad y0.
 SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& options);
+/// The spinning station by CVODE (Adams or BDF; std::invalid_argument for a fixed-step
+/// integrator). Snapshot: acceleration = [v_o' (N); omega' (S)], interface loads by both
+/// methods, forces; no sections or hinge torques.
+SimulationResult simulate(ArtificialGravitySystem& system, const Eigen::VectorXd& y0,
                           const SimulationOptions& options);
 
 } // namespace flexdyn::solve

@@ -3,6 +3,7 @@
 #include "solve/ResultsFile.hpp"
 
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace flexdyn::solve {
@@ -25,46 +26,119 @@ std::string joined(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-} // namespace
-
-std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const SimulationResult& r) {
-  const CoupledSystem& sys = *setup.system;
-  const synth::Units& u = setup.units;
-  const auto nt = static_cast<Eigen::Index>(r.time.size());
-  const Eigen::Index nq = sys.nq();
-  const std::string L = u.length, T = u.time, F = u.force, Mo = u.force + "*" + u.length;
+/// Series built column by column from the results at each output time.
+struct SeriesBuilder {
+  const SimulationResult& r;
   std::vector<SeriesTable> out;
-  auto add = [&](std::string path, std::vector<std::string> cols, std::string units,
-                 const std::function<double(Eigen::Index, Eigen::Index)>& value) {
+  void add(std::string path, std::vector<std::string> cols, std::string units,
+           const std::function<double(Eigen::Index, Eigen::Index)>& value) {
+    const auto nt = static_cast<Eigen::Index>(r.time.size());
     SeriesTable s{std::move(path), std::move(cols), std::move(units), {}};
     s.values.resize(nt, static_cast<Eigen::Index>(s.columns.size()));
     for (Eigen::Index k = 0; k < nt; ++k)
       for (Eigen::Index c = 0; c < s.values.cols(); ++c) s.values(k, c) = value(k, c);
     out.push_back(std::move(s));
-  };
-  auto y = [&](Eigen::Index k) -> const Eigen::VectorXd& {
-    return r.states[static_cast<std::size_t>(k)];
-  };
-  auto snap = [&](Eigen::Index k) -> const Snapshot& {
-    return r.snapshots[static_cast<std::size_t>(k)];
-  };
-  const std::vector<std::string> xyz{"x", "y", "z"};
+  }
+  const Eigen::VectorXd& y(Eigen::Index k) const { return r.states[static_cast<std::size_t>(k)]; }
+  const Snapshot& snap(Eigen::Index k) const { return r.snapshots[static_cast<std::size_t>(k)]; }
 
-  add("/states/position", xyz, L, [&](auto k, auto c) { return y(k)[c]; });
-  add("/states/attitude", {"w", "x", "y", "z"}, "1", [&](auto k, auto c) { return y(k)[3 + c]; });
-  add("/states/attitude_euler_321_deg", {"roll", "pitch", "yaw"}, "deg", [&](auto k, auto c) {
-    const Eigen::Matrix3d C =
-        CoupledSystem::attitude(y(k).data()); // C = Rz(yaw) Ry(pitch) Rx(roll)
-    const double e[3] = {std::atan2(C(2, 1), C(2, 2)), std::asin(std::clamp(-C(2, 0), -1.0, 1.0)),
-                         std::atan2(C(1, 0), C(0, 0))};
-    return e[c] * 180.0 / M_PI;
-  });
-  add("/states/velocity", xyz, L + "/" + T, [&](auto k, auto c) { return y(k)[nq + c]; });
-  add("/states/rate", xyz, "rad/" + T, [&](auto k, auto c) { return y(k)[nq + 3 + c]; });
-  add("/accelerations/linear", xyz, L + "/" + T + "^2",
-      [&](auto k, auto c) { return snap(k).acceleration[c]; });
-  add("/accelerations/angular", xyz, "rad/" + T + "^2",
-      [&](auto k, auto c) { return snap(k).acceleration[3 + c]; });
+  /// Position, attitude, velocity (at nv in y), rate (nv + 3) and the rigid accelerations.
+  void rigid(const synth::Units& u, Eigen::Index nv) {
+    const std::string L = u.length, T = u.time;
+    const std::vector<std::string> xyz{"x", "y", "z"};
+    add("/states/position", xyz, L, [&](auto k, auto c) { return y(k)[c]; });
+    add("/states/attitude", {"w", "x", "y", "z"}, "1", [&](auto k, auto c) { return y(k)[3 + c]; });
+    add("/states/attitude_euler_321_deg", {"roll", "pitch", "yaw"}, "deg", [&](auto k, auto c) {
+      const Eigen::Matrix3d C =
+          CoupledSystem::attitude(y(k).data()); // C = Rz(yaw) Ry(pitch) Rx(roll)
+      const double e[3] = {std::atan2(C(2, 1), C(2, 2)), std::asin(std::clamp(-C(2, 0), -1.0, 1.0)),
+                           std::atan2(C(1, 0), C(0, 0))};
+      return e[c] * 180.0 / M_PI;
+    });
+    add("/states/velocity", xyz, L + "/" + T, [&](auto k, auto c) { return y(k)[nv + c]; });
+    add("/states/rate", xyz, "rad/" + T, [&](auto k, auto c) { return y(k)[nv + 3 + c]; });
+    add("/accelerations/linear", xyz, L + "/" + T + "^2",
+        [&](auto k, auto c) { return snap(k).acceleration[c]; });
+    add("/accelerations/angular", xyz, "rad/" + T + "^2",
+        [&](auto k, auto c) { return snap(k).acceleration[3 + c]; });
+  }
+
+  /// Appendage j's interaction loads by both methods, S axes (Figure 5).
+  void interaction(const synth::Units& u, const std::string& name, std::size_t j) {
+    const std::string F = u.force, Mo = u.force + "*" + u.length;
+    const std::vector<std::string> xyz{"x", "y", "z"};
+    const std::string base = "/loads/" + name;
+    add(base + "/modal_acceleration/force", xyz, F,
+        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].force[c]; });
+    add(base + "/modal_acceleration/moment", xyz, Mo,
+        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].moment[c]; });
+    add(base + "/modal_displacement/force", xyz, F,
+        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].force[c]; });
+    add(base + "/modal_displacement/moment", xyz, Mo,
+        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].moment[c]; });
+  }
+
+  /// The applied forces at t, S axes.
+  void forces(const synth::Units& u, std::size_t n) {
+    const std::vector<std::string> xyz{"x", "y", "z"};
+    for (std::size_t f = 0; f < n; ++f) {
+      const std::string b = "/forces/" + std::to_string(f + 1);
+      add(b + "/force", xyz, u.force,
+          [&, f](auto k, auto c) { return snap(k).forces[f].force[c]; });
+      add(b + "/moment", xyz, u.force + "*" + u.length,
+          [&, f](auto k, auto c) { return snap(k).forces[f].moment[c]; });
+    }
+  }
+
+  std::vector<SeriesTable> finish() {
+    for (const SeriesTable& s : out)
+      if (!s.values.allFinite())
+        throw std::invalid_argument(s.path + ": non-finite values (not written)");
+    return std::move(out);
+  }
+};
+
+/// The artificial-G run: rigid states, each appendage's Z1, Z2 and its interface loads.
+std::vector<SeriesTable> spinningSeries(const SimulationSetup& setup, const SimulationResult& r) {
+  const ArtificialGravitySystem& sys = *setup.spinning;
+  const synth::Units& u = setup.units;
+  SeriesBuilder b{r, {}};
+  b.rigid(u, 7);
+  // Z has the units of q / x: x is scaled so that (w^2 m + k) / w = 1, [x] = sqrt(time/mass).
+  const std::string Z = u.length + "*sqrt(" + u.mass + "/" + u.time + ")";
+  for (std::size_t j = 0; j < sys.appendageCount(); ++j) {
+    const std::string name = sys.appendageName(j);
+    const Eigen::Index off = sys.modalOffset(j), n = sys.pairCount(j);
+    if (n > 0) {
+      b.add(per("/states/" + name, "modal_z1"), numbered("pair", n), Z,
+            [&b, off](auto k, auto c) { return b.y(k)[off + c]; });
+      b.add(per("/states/" + name, "modal_z2"), numbered("pair", n), Z,
+            [&b, off, n](auto k, auto c) { return b.y(k)[off + n + c]; });
+    }
+    b.interaction(u, name, j);
+  }
+  b.forces(u, setup.forceLabels.size());
+  return b.finish();
+}
+
+} // namespace
+
+std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const SimulationResult& r) {
+  if (setup.spinning) return spinningSeries(setup, r);
+  const CoupledSystem& sys = *setup.system;
+  const synth::Units& u = setup.units;
+  const auto nt = static_cast<Eigen::Index>(r.time.size());
+  const Eigen::Index nq = sys.nq();
+  const std::string L = u.length, T = u.time, F = u.force, Mo = u.force + "*" + u.length;
+  SeriesBuilder b{r, {}};
+  auto add = [&](std::string path, std::vector<std::string> cols, std::string units,
+                 const std::function<double(Eigen::Index, Eigen::Index)>& value) {
+    b.add(std::move(path), std::move(cols), std::move(units), value);
+  };
+  auto y = [&](Eigen::Index k) -> const Eigen::VectorXd& { return b.y(k); };
+  auto snap = [&](Eigen::Index k) -> const Snapshot& { return b.snap(k); };
+  const std::vector<std::string> xyz{"x", "y", "z"};
+  b.rigid(u, nq);
   auto modal = [&](const std::string& body, Eigen::Index off, Eigen::Index n) {
     if (n == 0) return;
     add(per("/states/" + body, "modes"), numbered("mode", n), L,
@@ -89,15 +163,8 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
           [&, j](auto k, auto c) { return snap(k).hingeTorques[j][c]; });
     }
     modal(name, sys.modeOffset(j), sys.modeCount(j));
+    b.interaction(u, name, j);
     const std::string base = "/loads/" + name;
-    add(base + "/modal_acceleration/force", xyz, F,
-        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].force[c]; });
-    add(base + "/modal_acceleration/moment", xyz, Mo,
-        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].moment[c]; });
-    add(base + "/modal_displacement/force", xyz, F,
-        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].force[c]; });
-    add(base + "/modal_displacement/moment", xyz, Mo,
-        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].moment[c]; });
     for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {
       const std::string cb = base + "/sections/" + sys.cuts(j)[c].name;
       add(cb + "/force", xyz, F,
@@ -110,11 +177,7 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
           [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
     }
   }
-  for (std::size_t f = 0; f < sys.forceCount(); ++f) {
-    const std::string b = "/forces/" + std::to_string(f + 1);
-    add(b + "/force", xyz, F, [&, f](auto k, auto c) { return snap(k).forces[f].force[c]; });
-    add(b + "/moment", xyz, Mo, [&, f](auto k, auto c) { return snap(k).forces[f].moment[c]; });
-  }
+  b.forces(u, sys.forceCount());
   for (const InternalLoadModel& m : setup.internalLoads) {
     Eigen::MatrixXd v(nt, m.rows());
     for (Eigen::Index k = 0; k < nt; ++k) {
@@ -137,10 +200,7 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
       [&](auto k, auto c) { return inv(k, 1 + c); });
   add("/invariants/angular_momentum_cm", xyz, u.mass + "*" + L + "^2/" + T,
       [&](auto k, auto c) { return inv(k, 4 + c); });
-  for (const SeriesTable& s : out)
-    if (!s.values.allFinite())
-      throw std::invalid_argument(s.path + ": non-finite values (not written)");
-  return out;
+  return b.finish();
 }
 
 void writeSimulationResults(const std::filesystem::path& file, const Scenario& scenario,
@@ -174,6 +234,16 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
   w.attribute("/", "units_mass", setup.units.mass);
   w.attribute("/", "units_time", setup.units.time);
   w.attribute("/", "units_force", setup.units.force);
+  w.attribute("/", "analysis", std::string(setup.spinning ? "artificial-g" : "zero-g"));
+  if (setup.spinning) {
+    const double rate = setup.spin.norm();
+    const Eigen::Vector3d axis = setup.spin / rate;
+    w.attribute("/", "spin_rate", rate);
+    std::ostringstream a;
+    a.precision(17);
+    a << axis.x() << " " << axis.y() << " " << axis.z();
+    w.attribute("/", "spin_axis", a.str()); // unit, station axes
+  }
   w.attribute("/", "integrator", std::string(toString(setup.options.integrator)));
   w.attribute("/", "rtol", setup.options.rtol);
   w.attribute("/", "atol", setup.options.atol);

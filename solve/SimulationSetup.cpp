@@ -1,6 +1,8 @@
 #include "solve/SimulationSetup.hpp"
 
+#include <cmath>
 #include <set>
+#include <sstream>
 
 namespace flexdyn::solve {
 
@@ -33,27 +35,10 @@ void fill(Eigen::VectorXd& y, Eigen::Index offset, const std::vector<double>& v,
   for (Eigen::Index i = 0; i < n; ++i) y[offset + i] = v[static_cast<std::size_t>(i)];
 }
 
-} // namespace
-
-SimulationSetup buildSimulation(const Scenario& s) {
-  if (!s.simulation.present)
-    throw ScenarioError({s.file.string(), 1, 1}, "simulation",
-                        "missing: a [simulation] table with at least duration");
-  Structure structure = buildStructure(s); // databases, components, grids, modes
-  const synth::LinearAssembly& la = structure.assembly;
-  const synth::StationModel& st = la.station();
-  const synth::ComponentModes* sc = st.component.get();
-
-  SimulationSetup out;
-  out.units = s.units;
-  {
-    std::set<std::string> dbs;
-    if (s.station.flexible) dbs.insert(s.station.flexible->database.string());
-    for (const AppendageSpec& a : s.appendages) dbs.insert(a.ref.database.string());
-    out.databases.assign(dbs.begin(), dbs.end());
-  }
-
-  // Forces: the structural [load] (a step) and every [[force]].
+/// The structural [load] (a step) and every [[force]], on the station (`sc`: its component, null
+/// for a rigid one).
+std::vector<StationForce> buildForces(const Scenario& s, const synth::ComponentModes* sc,
+                                      Eigen::Index stationModes, std::vector<std::string>& labels) {
   std::vector<StationForce> forces;
   auto checkGrid = [&](const std::optional<std::int64_t>& grid, const SourcePosition& at,
                        const std::string& key) {
@@ -62,7 +47,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
       if (!hasGrid(*sc, *grid))
         throw ScenarioError(
             at, key, "grid " + std::to_string(*grid) + " is not in station component " + sc->name);
-    } else if (la.stationModeCount() > 0) {
+    } else if (stationModes > 0) {
       throw ScenarioError(at, key, "a force on a flexible station must be at a grid");
     }
   };
@@ -79,7 +64,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
     f.force = l.force();
     f.history = ForceHistory(StepForce{1.0, 0.0});
     forces.push_back(std::move(f));
-    out.forceLabels.push_back("load (step " + std::to_string(l.magnitude) + ")");
+    labels.push_back("load (step " + std::to_string(l.magnitude) + ")");
   }
   for (std::size_t k = 0; k < s.forces.size(); ++k) {
     const ForceSpec& fs = s.forces[k];
@@ -97,10 +82,209 @@ SimulationSetup buildSimulation(const Scenario& s) {
       throw ScenarioError(fs.historyAt, key + ".history", e.what());
     }
     forces.push_back(std::move(f));
-    out.forceLabels.push_back(
-        key + " (" + (fs.grid ? "grid " + std::to_string(*fs.grid) : std::string("point")) + ", " +
-        (fs.inertialAxes ? "inertial" : "station") + " axes, " + fs.history + ")");
+    labels.push_back(key + " (" +
+                     (fs.grid ? "grid " + std::to_string(*fs.grid) : std::string("point")) + ", " +
+                     (fs.inertialAxes ? "inertial" : "station") + " axes, " + fs.history + ")");
   }
+
+  return forces;
+}
+
+std::vector<std::string> databasesOf(const Scenario& s) {
+  std::set<std::string> dbs;
+  if (s.station.flexible) dbs.insert(s.station.flexible->database.string());
+  for (const AppendageSpec& a : s.appendages) dbs.insert(a.ref.database.string());
+  return {dbs.begin(), dbs.end()};
+}
+
+/// [simulation]'s integration keys.
+void integrationOptions(const Scenario& s, SimulationSetup& out) {
+  const SimulationSpec& m = s.simulation;
+  out.options.duration = m.duration;
+  out.options.outputInterval = m.outputInterval;
+  out.options.integrator = integratorFromString(m.integrator).value(); // checked by the reader
+  out.options.step = m.step;
+  out.options.rhoInfinity = m.rhoInfinity;
+  out.options.rtol = m.rtol;
+  out.options.atol = m.atol;
+  out.options.maxStep = m.maxStep;
+  out.options.massUpdateSteps = static_cast<int>(m.massUpdateSteps);
+  out.summaryInterval = m.summaryInterval;
+}
+
+std::string number(double v) {
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+/// The artificial-G case ([spin]): the checks of docs/scenario.md "Spinning station".
+SimulationSetup buildSpinning(const Scenario& s) {
+  const SpinSpec& spin = s.spin;
+  const StationSpec& st = s.station;
+  if (st.flexible)
+    throw ScenarioError(st.flexible->databaseAt, "station.database",
+                        "complex modes of a free-free station are not available yet: a spinning "
+                        "station ([spin], line " +
+                            std::to_string(spin.at.line) + ") is rigid (mass, cg, inertia)");
+  if (!st.planar.empty() || st.rigidDofs != synth::kAllRigidDofs)
+    throw ScenarioError(st.at, st.planar.empty() ? "station.rigid_dofs" : "station.planar",
+                        "a spinning station moves in all six rigid coordinates");
+  if (!st.damping.empty())
+    throw ScenarioError(st.dampingAt, "station.damping", "a rigid station has no modes");
+  if (!s.initial.at.file.empty()) {
+    const InitialSpec& ic = s.initial;
+    if (ic.rate != Eigen::Vector3d::Zero())
+      throw ScenarioError(ic.at, "initial.rate",
+                          "a spinning station starts in its steady spin ([spin] rate and axis): "
+                          "perturb it with spin.initial_rate_perturbation");
+    if (!ic.stationModes.empty() || !ic.stationModeRates.empty())
+      throw ScenarioError(ic.stationModesAt, "initial.station_modes",
+                          "a rigid station has no modes");
+    if (!ic.appendages.empty())
+      throw ScenarioError(ic.appendages.front().second.at, "initial." + ic.appendages.front().first,
+                          "a spinning appendage starts at its steady deflection (Z1 = Z2 = 0)");
+  }
+  if (!s.internalLoads.empty())
+    throw ScenarioError(s.internalLoads.front().at, "internal_loads[1]",
+                        "eq. 25's X is the zero-G system's coordinates: not available with [spin]");
+
+  SimulationSetup out;
+  out.units = s.units;
+  out.databases = databasesOf(s);
+  out.spin = spin.omega();
+  std::vector<StationForce> forces = buildForces(s, nullptr, 0, out.forceLabels);
+
+  SpinningStation station;
+  station.name = st.name;
+  station.mass = st.rigid->mass;
+  station.cg = st.rigid->cg;
+  station.inertia = st.rigid->inertia;
+  station.nominalSpin = spin.omega();
+
+  const auto components = readAppendageComponents(s);
+  std::vector<SpinningAppendage> appendages;
+  for (std::size_t j = 0; j < s.appendages.size(); ++j) {
+    const AppendageSpec& a = s.appendages[j];
+    const std::string key = a.ref.section;
+    if (!a.hingeAxes.empty())
+      throw ScenarioError(a.hingeAxesAt, key + ".hinge_axes",
+                          "a spinning station's appendages are fixed (hinges locked)");
+    if (!a.solver.cuts.empty())
+      throw ScenarioError(a.solver.cuts.front().at, key + ".cut[1]",
+                          "section loads of a spinning appendage are not available yet");
+    if (a.attachGrid)
+      throw ScenarioError(a.attachAt, key + ".attach_grid",
+                          "the station is rigid and has no grids: give attach_point");
+    const synth::ComponentModes& c = *components[j];
+    const std::string who = "component " + a.ref.component + " in " + a.ref.database.string();
+    if (!c.complexModes)
+      throw ScenarioError(a.ref.componentAt, key + ".component",
+                          who + " has no complex modes: flexdyn modes DECK --interface GRID "
+                                "--spin-rate W --spin-axis X,Y,Z (the spin in its axes)");
+    const synth::ComplexModes& x = *c.complexModes;
+    if (!x.interface || !x.interfaceGrid)
+      throw ScenarioError(a.ref.componentAt, key + ".component",
+                          who + ": its complex modes have no interface coefficients (a "
+                                "cantilever's: flexdyn modes --interface GRID)");
+    // Its spin, after the orientation, against [spin].
+    const Eigen::Vector3d w = a.orientation * (x.spinRate * x.spinAxis);
+    std::ostringstream have;
+    have << "(" << w.x() << ", " << w.y() << ", " << w.z() << ")";
+    if (std::abs(x.spinRate - spin.rate) > 1e-9 * spin.rate)
+      throw ScenarioError(spin.rateAt, "spin.rate",
+                          "appendage " + a.name + ": " + who + " has complex modes at " +
+                              number(x.spinRate) + " rad/" + s.units.time +
+                              ", the station spins at " + number(spin.rate) +
+                              ": recompute them at the station's rate");
+    if ((w - spin.omega()).norm() > 1e-9 * spin.rate)
+      throw ScenarioError(spin.axisAt, "spin.axis",
+                          "appendage " + a.name + ": " + who + " spins about " + have.str() +
+                              " in station axes (its spin axis after its orientation), not "
+                              "about [spin] axis: recompute its modes with that --spin-axis or "
+                              "change its orientation");
+    SpinningAppendage in;
+    in.name = a.name;
+    in.component = c;
+    in.attach = a.attachPoint;
+    in.Csj = a.orientation;
+    const auto npairs = x.frequencyHz.size();
+    switch (a.ref.modes.kind) {
+    case ModeChoice::Kind::Selected:
+      throw ScenarioError(a.ref.modes.at, key + ".modes",
+                          "a spinning appendage retains pairs of complex modes: \"all\" or a "
+                          "list of 1-based pair numbers (\"selected\" is a real-mode "
+                          "selection)");
+    case ModeChoice::Kind::All:
+      for (Eigen::Index k = 0; k < npairs; ++k) in.pairs.push_back(k);
+      break;
+    case ModeChoice::Kind::List:
+      for (std::int64_t k : a.ref.modes.numbers) {
+        if (k > npairs)
+          throw ScenarioError(a.ref.modes.at, key + ".modes",
+                              "pair " + std::to_string(k) + " is not among the " +
+                                  std::to_string(npairs) + " complex-mode pairs of " + who);
+        in.pairs.push_back(k - 1);
+      }
+      break;
+    }
+    if (const auto g = dampingOf(a.solver.damping, static_cast<Eigen::Index>(in.pairs.size()),
+                                 a.solver.dampingAt, key + ".damping"))
+      for (std::size_t k = 0; k < in.pairs.size(); ++k)
+        in.component.complexModes->damping[in.pairs[k]] = (*g)[static_cast<Eigen::Index>(k)];
+    appendages.push_back(std::move(in));
+  }
+
+  try {
+    out.spinning = std::make_unique<ArtificialGravitySystem>(
+        std::move(station), std::move(appendages), std::move(forces));
+  } catch (const CoupledSystemError& e) {
+    // The class names the appendage: an axis that misses the system's centre of mass is the
+    // attach point's (or the station's cg), a singular mass the station's.
+    const std::string m = e.what();
+    for (const AppendageSpec& a : s.appendages)
+      if (m.rfind("appendage " + a.name + ":", 0) == 0 ||
+          m.rfind("appendage " + a.name + " ", 0) == 0)
+        throw ScenarioError(a.attachAt, a.ref.section + ".attach_point", m);
+    throw ScenarioError(st.at, "station.mass", m);
+  }
+  ArtificialGravitySystem& sys = *out.spinning;
+
+  // The steady spin, perturbed; the centre of mass at initial.position, moving at
+  // initial.velocity, the station at initial.attitude.
+  const InitialSpec& ic = s.initial;
+  Eigen::VectorXd y = sys.steadyState();
+  const Eigen::Vector4d q = ic.attitude;
+  y.segment<4>(3) = q;
+  const Eigen::Matrix3d C0 = CoupledSystem::attitude(y.data());
+  const Eigen::Vector3d omega = spin.omega() + spin.initialRatePerturbation;
+  const Eigen::Vector3d c = sys.systemCentreOfMass();
+  y.head<3>() = ic.position - C0 * c;
+  y.segment<3>(7) = ic.velocity - C0 * omega.cross(c);
+  y.segment<3>(10) = omega;
+  out.initialState = y;
+  integrationOptions(s, out);
+  return out;
+}
+
+} // namespace
+
+SimulationSetup buildSimulation(const Scenario& s) {
+  if (!s.simulation.present)
+    throw ScenarioError({s.file.string(), 1, 1}, "simulation",
+                        "missing: a [simulation] table with at least duration");
+  if (s.spin.present) return buildSpinning(s);
+  Structure structure = buildStructure(s); // databases, components, grids, modes
+  const synth::LinearAssembly& la = structure.assembly;
+  const synth::StationModel& st = la.station();
+  const synth::ComponentModes* sc = st.component.get();
+
+  SimulationSetup out;
+  out.units = s.units;
+  out.databases = databasesOf(s);
+
+  std::vector<StationForce> forces = buildForces(s, sc, la.stationModeCount(), out.forceLabels);
 
   // Appendages: hinge axes, damping, cuts, hinge torques.
   std::vector<AppendageInput> inputs;
@@ -186,18 +370,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
   }
   out.initialState = y;
 
-  // Integration.
-  const SimulationSpec& m = s.simulation;
-  out.options.duration = m.duration;
-  out.options.outputInterval = m.outputInterval;
-  out.options.integrator = integratorFromString(m.integrator).value(); // checked by the reader
-  out.options.step = m.step;
-  out.options.rhoInfinity = m.rhoInfinity;
-  out.options.rtol = m.rtol;
-  out.options.atol = m.atol;
-  out.options.maxStep = m.maxStep;
-  out.options.massUpdateSteps = static_cast<int>(m.massUpdateSteps);
-  out.summaryInterval = m.summaryInterval;
+  integrationOptions(s, out);
 
   // Eq. 25 matrices.
   const Eigen::Index nf = 6 * static_cast<Eigen::Index>(sys.forceCount());

@@ -5,6 +5,7 @@
 // rigid speeds, eq. 25 matrix shapes). Every error is a ScenarioError naming file:line:column
 // and the key.
 
+#include "solve/ArtificialGravitySystem.hpp"
 #include "solve/CoupledSystem.hpp"
 #include "solve/InteractionLoads.hpp"
 #include "solve/Scenario.hpp"
@@ -16,8 +17,14 @@
 
 namespace flexdyn::solve {
 
+/// A scenario with [spin] builds the artificial-G case (solve/ArtificialGravitySystem.hpp):
+/// `spinning` is set and `system` is null; the rigid station, fixed appendages with complex modes
+/// at the spin, forces at station points, the steady spin (plus [spin]
+/// initial_rate_perturbation) as the initial state, CVODE only.
 struct SimulationSetup {
-  std::unique_ptr<CoupledSystem> system;
+  std::unique_ptr<CoupledSystem> system;             // zero G
+  std::unique_ptr<ArtificialGravitySystem> spinning; // artificial G ([spin])
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();    // artificial G: omega_n, S axes
   Eigen::VectorXd initialState;
   SimulationOptions options;
   double summaryInterval = 0;
@@ -27,7 +34,8 @@ struct SimulationSetup {
   std::vector<std::string> databases;
 };
 
-/// Throws ScenarioError. Needs a [simulation] table (duration).
+/// Throws ScenarioError. Needs a [simulation] table (duration). With [spin], the artificial-G
+/// case: every key that the spinning station does not take is an error naming it.
 SimulationSetup buildSimulation(const Scenario& scenario);
 
 } // namespace flexdyn::solve

@@ -21,29 +21,92 @@ std::string row(const std::string& label, const Eigen::VectorXd& v) {
   return s + "\n";
 }
 
+/// Every output time that is a multiple of `interval` (within half an output interval), and
+/// t = 0.
+bool listed(const SimulationResult& r, std::size_t k, double interval) {
+  if (k == 0) return true;
+  if (!(interval > 0)) return false;
+  const double dt = r.time.size() > 1 ? r.time[1] - r.time[0] : 1.0;
+  const double t = r.time[k];
+  return std::abs(t - interval * std::round(t / interval)) <= 0.5 * dt;
+}
+
+/// The block's head and the station's attitude (y = [R_o, quaternion, ...]).
+void attitudeRows(std::ostream& out, const synth::Units& u, double t, const Eigen::VectorXd& y) {
+  const double deg = 180.0 / M_PI;
+  out << "\n"
+      << std::string(100, '=') << "\n TIME = " << fmt("%.4f", t) << " " << u.time
+      << "\n\n ATTITUDE INFORMATION\n";
+  const Eigen::Matrix3d C = CoupledSystem::attitude(y.data());
+  Eigen::VectorXd e(3);
+  e << std::atan2(C(2, 1), C(2, 2)) * deg, std::asin(std::clamp(-C(2, 0), -1.0, 1.0)) * deg,
+      std::atan2(C(1, 0), C(0, 0)) * deg;
+  out << row("SPACECRAFT EULER 321 (DEG)", e) << row("SPACECRAFT QUATERNION", y.segment<4>(3));
+}
+
+/// Applied forces and the interaction loads by both methods (station axes).
+template <class Name> void interactionRows(std::ostream& out, const Snapshot& s, Name&& name) {
+  out << "\n TORQUES AND FORCES (STATION AXES)        FX/TX           FY/TY           FZ/TZ\n";
+  for (std::size_t f = 0; f < s.forces.size(); ++f)
+    out << row("DSTURB FORCE " + std::to_string(f + 1), s.forces[f].force)
+        << row("DSTURB TORQUE " + std::to_string(f + 1), s.forces[f].moment);
+  out << " INTERACTION FORCES/TORQUES\n";
+  for (std::size_t j = 0; j < s.modalAcceleration.size(); ++j) {
+    const std::string n = name(j);
+    out << row(n + " FORCE (MA)", s.modalAcceleration[j].force)
+        << row(n + " TORQUE (MA)", s.modalAcceleration[j].moment)
+        << row(n + " FORCE (MD)", s.modalDisplacement[j].force)
+        << row(n + " TORQUE (MD)", s.modalDisplacement[j].moment);
+  }
+}
+
+/// The artificial-G run: y = [R_o, q, v_o, omega, {Z1, Z2}...].
+void writeSpinningListing(std::ostream& out, const SimulationSetup& setup,
+                          const SimulationResult& r, double interval) {
+  const ArtificialGravitySystem& sys = *setup.spinning;
+  const synth::Units& u = setup.units;
+  const double deg = 180.0 / M_PI;
+  for (std::size_t k = 0; k < r.time.size(); ++k) {
+    if (!listed(r, k, interval)) continue;
+    const Eigen::VectorXd& y = r.states[k];
+    const Snapshot& s = r.snapshots[k];
+    attitudeRows(out, u, r.time[k], y);
+    out << "\n BODY RATE (DEG/" << u.time << ")\n"
+        << row("SPACECRAFT (STATION AXES)", y.segment<3>(10) * deg)
+        << row("RATE - NOMINAL SPIN", (y.segment<3>(10) - setup.spin) * deg);
+    out << "\n INERTIAL\n"
+        << row("POSITION (" + u.length + ")", y.head<3>()) << row("VELOCITY", y.segment<3>(7))
+        << row("ACC", s.acceleration.head<3>());
+    out << "\n MODAL RESPONSE (SPINNING) PAIR              Z1              Z2\n";
+    for (std::size_t j = 0; j < sys.appendageCount(); ++j) {
+      const Eigen::Index off = sys.modalOffset(j), n = sys.pairCount(j);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        Eigen::VectorXd v(2);
+        v << y[off + i], y[off + n + i];
+        out << row(sys.appendageName(j) + fmt(" %4.0f", static_cast<double>(i + 1)), v);
+      }
+    }
+    interactionRows(out, s, [&](std::size_t j) { return sys.appendageName(j); });
+  }
+}
+
 } // namespace
 
 void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const SimulationResult& r,
                          double interval) {
+  if (setup.spinning) {
+    writeSpinningListing(out, setup, r, interval);
+    return;
+  }
   const CoupledSystem& sys = *setup.system;
   const synth::Units& u = setup.units;
-  const double dt = r.time.size() > 1 ? r.time[1] - r.time[0] : 1.0;
   const double deg = 180.0 / M_PI;
   const Eigen::Index nq = sys.nq();
   for (std::size_t k = 0; k < r.time.size(); ++k) {
-    const double t = r.time[k];
-    if (k > 0 && !(interval > 0)) continue;
-    if (k > 0 && std::abs(t - interval * std::round(t / interval)) > 0.5 * dt) continue;
+    if (!listed(r, k, interval)) continue;
     const Eigen::VectorXd& y = r.states[k];
     const Snapshot& s = r.snapshots[k];
-    out << "\n"
-        << std::string(100, '=') << "\n TIME = " << fmt("%.4f", t) << " " << u.time
-        << "\n\n ATTITUDE INFORMATION\n";
-    const Eigen::Matrix3d C = CoupledSystem::attitude(y.data());
-    Eigen::VectorXd e(3);
-    e << std::atan2(C(2, 1), C(2, 2)) * deg, std::asin(std::clamp(-C(2, 0), -1.0, 1.0)) * deg,
-        std::atan2(C(1, 0), C(0, 0)) * deg;
-    out << row("SPACECRAFT EULER 321 (DEG)", e) << row("SPACECRAFT QUATERNION", y.segment<4>(3));
+    attitudeRows(out, u, r.time[k], y);
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       if (sys.hingeCount(j) > 0)
         out << row(sys.appendageName(j) + " HINGE (DEG)",
@@ -68,18 +131,7 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const 
     modes(sys.stationName(), 6, sys.stationModeCount());
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       modes(sys.appendageName(j), sys.modeOffset(j), sys.modeCount(j));
-    out << "\n TORQUES AND FORCES (STATION AXES)        FX/TX           FY/TY           FZ/TZ\n";
-    for (std::size_t f = 0; f < s.forces.size(); ++f)
-      out << row("DSTURB FORCE " + std::to_string(f + 1), s.forces[f].force)
-          << row("DSTURB TORQUE " + std::to_string(f + 1), s.forces[f].moment);
-    out << " INTERACTION FORCES/TORQUES\n";
-    for (std::size_t j = 0; j < sys.appendageCount(); ++j) {
-      const std::string n = sys.appendageName(j);
-      out << row(n + " FORCE (MA)", s.modalAcceleration[j].force)
-          << row(n + " TORQUE (MA)", s.modalAcceleration[j].moment)
-          << row(n + " FORCE (MD)", s.modalDisplacement[j].force)
-          << row(n + " TORQUE (MD)", s.modalDisplacement[j].moment);
-    }
+    interactionRows(out, s, [&](std::size_t j) { return sys.appendageName(j); });
     bool sections = false;
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {

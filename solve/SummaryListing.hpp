@@ -3,7 +3,9 @@
 // interaction analysis"): at a chosen interval, the attitude (Euler 3-2-1 angles and
 // quaternion, hinge angles), body and hinge rates, position, velocity and acceleration, the
 // modal response (ETA, ETADOT, ETADDOT of every mode), applied forces and torques, interaction
-// forces and torques at each interface (both methods, station axes) and the drive torques.
+// forces and torques at each interface (both methods, station axes) and the drive torques. A
+// spinning station's (artificial G) lists its attitude, rates (and their departure from the
+// spin), position, velocity, acceleration, every pair's Z1, Z2, forces and interaction loads.
 
 #include "solve/Simulation.hpp"
 #include "solve/SimulationSetup.hpp"
@@ -14,7 +16,7 @@ namespace flexdyn::solve {
 
 /// Writes a block for every output time that is a multiple of `interval` (within half an
 /// output interval), and always for t = 0.
-void writeSummaryListing(std::ostream& out, const SimulationSetup& setup,
-                         const SimulationResult& r, double interval);
+void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const SimulationResult& r,
+                         double interval);
 
 } // namespace flexdyn::solve

@@ -123,6 +123,24 @@ void readAppendageSolverKeys(TableReader& t, AppendageSpec& a) {
 
 void readSolverSections(TableReader& top, Scenario& s) {
   const std::filesystem::path base = s.file.parent_path();
+  if (auto t = top.optionalTable("spin")) {
+    SpinSpec& p = s.spin;
+    p.present = true;
+    p.at = t->at();
+    p.rateAt = t->at("rate");
+    p.rate = t->number("rate");
+    if (!(p.rate > 0) || !std::isfinite(p.rate))
+      t->fail("rate", "must be > 0 (rad per time unit; a station that does not spin is the "
+                      "zero-G case: leave out [spin])");
+    p.axisAt = t->at("axis");
+    const auto axis = t->optionalVector3("axis");
+    if (!axis) t->fail("axis", "missing (the spin axis [x, y, z] in station axes)");
+    if (!(axis->norm() > 1e-12)) t->fail("axis", "zero-length axis");
+    p.axis = axis->normalized();
+    p.initialRatePerturbation =
+        t->optionalVector3("initial_rate_perturbation").value_or(Eigen::Vector3d::Zero());
+    t->finish();
+  }
   if (auto t = top.optionalTable("simulation")) {
     SimulationSpec& m = s.simulation;
     m.present = true;
@@ -134,13 +152,27 @@ void readSolverSections(TableReader& top, Scenario& s) {
     if (m.outputInterval > m.duration) t->fail("output_interval", "longer than the duration");
     if (m.outputInterval > 0 && m.duration / m.outputInterval > kMaxOutputs)
       t->fail("output_interval", "more than 10^7 outputs over the duration: lengthen it");
+    m.integratorAt = t->at("integrator");
     if (auto i = t->optionalString("integrator")) {
       if (!integratorFromString(*i))
         t->fail("integrator", "'" + *i +
                                   "': expected \"adams\", \"bdf\", \"newmark\" or "
                                   "\"generalized-alpha\"");
       m.integrator = *i;
+      if (s.spin.present && fixedStep(*integratorFromString(*i)))
+        t->fail("integrator", "\"" + *i +
+                                  "\" is a second-order method for the zero-G system; a spinning "
+                                  "station ([spin], line " +
+                                  std::to_string(s.spin.at.line) +
+                                  ") is first order: \"adams\" or \"bdf\"");
     }
+    if (s.spin.present)
+      for (const char* k :
+           {"mass_update_steps", "include_motion_dependent_terms", "include_spin_stiffening"})
+        if (t->has(k))
+          t->fail(k, std::string("a zero-G solver key: the spinning station ([spin]) has a "
+                                 "constant mass matrix and its complex modes carry the spin's "
+                                 "Coriolis, softening and stiffening"));
     m.rtol = positive(*t, "rtol", m.rtol);
     m.atol = positive(*t, "atol", m.atol);
     m.maxStep = positive(*t, "max_step", 0.0, true);

@@ -1,5 +1,6 @@
 // flexdyn simulate SCENARIO.toml --out RESULTS.h5: the coupled rigid + flexible time-domain
-// solve (solve/Simulation.hpp) with interaction loads, progress on stderr, atomic output.
+// solve (solve/Simulation.hpp) with interaction loads, progress on stderr, atomic output; with
+// [spin] in the scenario the spinning station (artificial G, solve/ArtificialGravitySystem.hpp).
 #include "AtomicOutput.hpp"
 #include "Options.hpp"
 
@@ -45,7 +46,8 @@ int runSimulate(const std::vector<std::string>& args) {
                    std::chrono::duration<double>(now - start).count());
     };
   const solve::SimulationResult res =
-      solve::simulate(*setup.system, setup.initialState, setup.options);
+      setup.spinning ? solve::simulate(*setup.spinning, setup.initialState, setup.options)
+                     : solve::simulate(*setup.system, setup.initialState, setup.options);
   if (res.status != solve::SimulationStatus::Success)
     throw std::runtime_error(scenario.file.string() + ": " + res.message);
 
