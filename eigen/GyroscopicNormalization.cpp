@@ -1,6 +1,8 @@
 // finishGyroscopicModes: refinement and normalisation of gyroscopic modes (eq. 17–20).
 #include "eigen/GyroscopicModeSolver.hpp"
 
+#include "eigen/MatrixNorms.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -12,16 +14,6 @@ namespace {
 using C = std::complex<double>;
 using SpMat = Eigen::SparseMatrix<double>;
 using Index = Eigen::Index;
-
-double oneNorm(const SpMat& A) {
-  double n = 0.0;
-  for (Index j = 0; j < A.outerSize(); ++j) {
-    double c = 0.0;
-    for (SpMat::InnerIterator it(A, j); it; ++it) c += std::abs(it.value());
-    n = std::max(n, c);
-  }
-  return n;
-}
 
 struct Forms {
   const SpMat &K, &G, &M;

@@ -1,5 +1,7 @@
 #include "eigen/RealModeSolver.hpp"
 
+#include "eigen/MatrixNorms.hpp"
+
 #include "eigen/EigenError.hpp"
 #include "eigen/detail/LanczosRun.hpp"
 
@@ -48,16 +50,6 @@ std::string fmt(double x) {
   s.precision(6);
   s << x;
   return s.str();
-}
-
-double oneNorm(const Eigen::SparseMatrix<double>& A) {
-  double n = 0.0;
-  for (Index j = 0; j < A.outerSize(); ++j) {
-    double c = 0.0;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) c += std::abs(it.value());
-    n = std::max(n, c);
-  }
-  return n;
 }
 
 struct Pair {

@@ -357,15 +357,7 @@ EvaluationStatus ArtificialGravitySystem::snapshot(double t, const Eigen::Vector
     out.damperTorque = damperTorque(y.data(), h);
   }
   out.forces.clear();
-  for (const Force& f : forces_) {
-    const double s = f.spec.history(t);
-    Wrench w{s * f.spec.force, s * f.spec.torque};
-    if (f.spec.inertialAxes) {
-      w.force = C0_.transpose() * w.force;
-      w.moment = C0_.transpose() * w.moment;
-    }
-    out.forces.push_back(w);
-  }
+  for (const Force& f : forces_) out.forces.push_back(appliedWrench(f.spec, t, C0_));
   return EvaluationStatus::Ok;
 }
 

@@ -858,16 +858,18 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
     out.sectionsModalDisplacement.push_back(std::move(cutsMd));
   }
   out.forces.clear();
-  for (const Force& F : forces_) {
-    const double s = F.spec.history(t);
-    Wrench w{s * F.spec.force, s * F.spec.torque};
-    if (F.spec.inertialAxes) {
-      w.force = C0_.transpose() * w.force;
-      w.moment = C0_.transpose() * w.moment;
-    }
-    out.forces.push_back(w);
-  }
+  for (const Force& F : forces_) out.forces.push_back(appliedWrench(F.spec, t, C0_));
   return EvaluationStatus::Ok;
+}
+
+Wrench appliedWrench(const StationForce& f, double t, const Eigen::Matrix3d& C0) {
+  const double s = f.history(t);
+  Wrench w{s * f.force, s * f.torque};
+  if (f.inertialAxes) {
+    w.force = C0.transpose() * w.force;
+    w.moment = C0.transpose() * w.moment;
+  }
+  return w;
 }
 
 Eigen::MatrixXd CoupledSystem::massMatrix(const Eigen::VectorXd& y) {

@@ -103,6 +103,9 @@ struct Wrench {
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
 };
 
+/// The force and torque of `f` at time t in S axes (rotated by C_0^T when given in N).
+Wrench appliedWrench(const StationForce& f, double t, const Eigen::Matrix3d& C0);
+
 /// Everything the outputs need at one time.
 struct Snapshot {
   Eigen::VectorXd acceleration;              // u' (v_o' in N)

@@ -1,5 +1,7 @@
 #include "synth/ComponentModeBuilder.hpp"
 
+#include "eigen/MatrixNorms.hpp"
+
 #include "eigen/ModeNormalization.hpp"
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckError.hpp"
@@ -63,17 +65,6 @@ eig::ModeRequest modeRequest(const fem::Model& model, const ModeExtractionOption
 
 namespace {
 
-/// Largest absolute column sum, without densifying.
-double oneNorm(const SparseMatrix& A) {
-  double n = 0;
-  for (Index j = 0; j < A.outerSize(); ++j) {
-    double s = 0;
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it) s += std::abs(it.value());
-    n = std::max(n, s);
-  }
-  return n;
-}
-
 /// Columns of an M-orthonormal basis of the zero-strain-energy rigid motions that the
 /// constraints allow, over the a-set. `grounded`: how many of those motions springs hold.
 MatrixXd rigidBasis(const fem::Model& model, const fem::StructuralMatrices& g,
@@ -95,7 +86,7 @@ MatrixXd rigidBasis(const fem::Model& model, const fem::StructuralMatrices& g,
   Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> es(Kr, Mr);
   if (es.info() != Eigen::Success) return MatrixXd(R.rows(), 0);
   const MatrixXd V = R * es.eigenvectors();
-  const double kNorm = oneNorm(a.K);
+  const double kNorm = eig::oneNorm(a.K);
   std::vector<Index> keep;
   double worst = 0;
   for (Index j = 0; j < V.cols(); ++j) {

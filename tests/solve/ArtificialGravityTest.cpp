@@ -4,6 +4,8 @@
 // equilibrium, and the inputs it refuses.
 #include "solve/ArtificialGravitySystem.hpp"
 
+#include "RungeKutta4.hpp"
+
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/DeckReader.hpp"
 #include "synth/ComponentModeBuilder.hpp"
@@ -65,27 +67,6 @@ std::string beamDeck() {
   return d.str();
 }
 
-/// Fixed-step classical Runge-Kutta on the system, with a callback after every step.
-template <class F>
-void integrate(solve::ArtificialGravitySystem& sys, Eigen::VectorXd& y, double dt, int steps,
-               F&& after) {
-  const Index n = y.size();
-  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), tmp(n);
-  double t = 0;
-  for (int s = 0; s < steps; ++s) {
-    ASSERT_EQ(sys.derivatives(t, y.data(), k1.data()), solve::EvaluationStatus::Ok);
-    tmp = y + 0.5 * dt * k1;
-    ASSERT_EQ(sys.derivatives(t + 0.5 * dt, tmp.data(), k2.data()), solve::EvaluationStatus::Ok);
-    tmp = y + 0.5 * dt * k2;
-    ASSERT_EQ(sys.derivatives(t + 0.5 * dt, tmp.data(), k3.data()), solve::EvaluationStatus::Ok);
-    tmp = y + dt * k3;
-    ASSERT_EQ(sys.derivatives(t + dt, tmp.data(), k4.data()), solve::EvaluationStatus::Ok);
-    y += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    t += dt;
-    after(t, y);
-  }
-}
-
 solve::StationForce stepForce(const Vector3d& f) {
   solve::StationForce s;
   s.force = f;
@@ -139,7 +120,7 @@ TEST(ArtificialGravity, Figure19LoadsMatchTheSimultaneousSolutionOfEq40) {
   const Eigen::Vector2d steady(pull, 0);
 
   double peak = 0, worstA = 0, worstD = 0;
-  integrate(sys, y, 2e-4, 25000, [&](double t, const Eigen::VectorXd& yt) {
+  test::rungeKutta4(sys, y, 2e-4, 25000, [&](double t, const Eigen::VectorXd& yt) {
     ASSERT_EQ(sys.snapshot(t, yt, snap), solve::EvaluationStatus::Ok);
     const Eigen::Vector2d ref = reference(t);
     peak = std::max(peak, ref.norm());
@@ -269,12 +250,12 @@ Nutation nutate(const std::optional<solve::WobbleDamper>& damper, double duratio
     return Vector3d(solve::CoupledSystem::attitude(yt.data()) * H);
   };
   const Vector3d H0 = momentum(y);
-  integrate(sys, y, 0.01, static_cast<int>(duration / 0.01),
-            [&](double t, const Eigen::VectorXd& yt) {
-              n.t.push_back(t);
-              n.wx.push_back(yt[10]);
-              n.momentumDrift = std::max(n.momentumDrift, (momentum(yt) - H0).norm() / H0.norm());
-            });
+  test::rungeKutta4(
+      sys, y, 0.01, static_cast<int>(duration / 0.01), [&](double t, const Eigen::VectorXd& yt) {
+        n.t.push_back(t);
+        n.wx.push_back(yt[10]);
+        n.momentumDrift = std::max(n.momentumDrift, (momentum(yt) - H0).norm() / H0.norm());
+      });
   if (linearTau) { // the nutation pair of the Jacobian at the final (settled) state
     const Index m = y.size();
     Eigen::MatrixXd J(m, m);

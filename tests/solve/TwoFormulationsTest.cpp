@@ -4,6 +4,8 @@
 // same appendage at rest, with its motion-dependent terms, eq. 9/12's [G] and [B], and the
 // centrifugal load of the undeformed positions) must give the same interaction loads.
 #include "solve/ArtificialGravitySystem.hpp"
+
+#include "RungeKutta4.hpp"
 #include "solve/CoupledSystem.hpp"
 
 #include "fem/ConstrainedSystem.hpp"
@@ -50,25 +52,6 @@ synth::ComponentModes appendage(bool spinning, bool stiffening = false,
         synth::extractComplexModes(model, g, a, s, eig::ModeRequest::lowest(2), 0.0, {});
   }
   return c;
-}
-
-template <class System, class F>
-void rk4(System& sys, Eigen::VectorXd& y, double dt, int steps, F&& after) {
-  const Index n = y.size();
-  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), tmp(n);
-  double t = 0;
-  for (int s = 0; s < steps; ++s) {
-    ASSERT_EQ(sys.derivatives(t, y.data(), k1.data()), solve::EvaluationStatus::Ok);
-    tmp = y + 0.5 * dt * k1;
-    ASSERT_EQ(sys.derivatives(t + 0.5 * dt, tmp.data(), k2.data()), solve::EvaluationStatus::Ok);
-    tmp = y + 0.5 * dt * k2;
-    ASSERT_EQ(sys.derivatives(t + 0.5 * dt, tmp.data(), k3.data()), solve::EvaluationStatus::Ok);
-    tmp = y + dt * k3;
-    ASSERT_EQ(sys.derivatives(t + dt, tmp.data(), k4.data()), solve::EvaluationStatus::Ok);
-    y += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    t += dt;
-    after(t, y);
-  }
 }
 
 solve::StationForce stepForce(const Vector3d& f) {
@@ -151,7 +134,7 @@ void compareFormulations(bool stiffening, const std::string& deck) {
   const double dt = 2e-4;
   const int steps = 20000;
   std::vector<Eigen::Vector3d> accA, dispA;
-  rk4(art, ya, dt, steps, [&](double t, const Eigen::VectorXd& y) {
+  test::rungeKutta4(art, ya, dt, steps, [&](double t, const Eigen::VectorXd& y) {
     solve::SpinningSnapshot s;
     ASSERT_EQ(art.snapshot(t, y, s), solve::EvaluationStatus::Ok);
     accA.push_back(s.modalAcceleration[0].force - sa0.modalAcceleration[0].force);
@@ -159,7 +142,7 @@ void compareFormulations(bool stiffening, const std::string& deck) {
   });
   double peak = 0, worstAcc = 0, worstDisp = 0;
   std::size_t k = 0;
-  rk4(zero, yz, dt, steps, [&](double t, const Eigen::VectorXd& y) {
+  test::rungeKutta4(zero, yz, dt, steps, [&](double t, const Eigen::VectorXd& y) {
     solve::Snapshot s;
     ASSERT_EQ(zero.snapshot(t, y, s), solve::EvaluationStatus::Ok);
     const Vector3d acc = s.modalAcceleration[0].force - sz0.modalAcceleration[0].force;
