@@ -18,6 +18,7 @@ namespace {
 using Index = Eigen::Index;
 using C = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr Index kDenseLimit = 600; // DOFs up to which a request for every pair is solved densely
 
 using Clock = std::chrono::steady_clock;
 
@@ -37,6 +38,19 @@ std::string fmt(double x) {
 
 double toOmega(double hz) {
   return 2.0 * std::numbers::pi * hz;
+}
+
+/// The mode fields of `from` into `to` (its status, counts and statistics kept).
+void takeModes(GyroscopicModeResult& to, GyroscopicModeResult& from) {
+  to.omega = std::move(from.omega);
+  to.frequenciesHz = std::move(from.frequenciesHz);
+  to.eigenvalues = std::move(from.eigenvalues);
+  to.shapes = std::move(from.shapes);
+  to.leftShapes = std::move(from.leftShapes);
+  to.backwardErrors = std::move(from.backwardErrors);
+  to.signature = std::move(from.signature);
+  to.negativeSignatureCount = (to.signature.array() < 0).count();
+  to.unstableCount = (to.signature.array() == 0).count();
 }
 
 /// Columns `keep` of the mode fields of r.
@@ -60,15 +74,7 @@ void selectModes(GyroscopicModeResult& r, const std::vector<Index>& keep) {
     s.backwardErrors(q) = r.backwardErrors(j);
     s.signature(q) = r.signature(j);
   }
-  r.omega = s.omega;
-  r.frequenciesHz = s.frequenciesHz;
-  r.eigenvalues = s.eigenvalues;
-  r.shapes = s.shapes;
-  r.leftShapes = s.leftShapes;
-  r.backwardErrors = s.backwardErrors;
-  r.signature = s.signature;
-  r.negativeSignatureCount = (r.signature.array() < 0).count();
-  r.unstableCount = (r.signature.array() == 0).count();
+  takeModes(r, s);
 }
 
 } // namespace
@@ -354,6 +360,32 @@ GyroscopicModeResult GyroscopicModeSolver::solve(const ModeRequest& request) {
     ss.log(m.str());
   }
 
+  // (Nearly) every pair of a small model: ARPACK needs nev + 1 < dim(OP), so the dense state
+  // form takes the request, checked by the same count.
+  Index withMass = 0;
+  for (Index i = 0; i < M_.rows(); ++i) withMass += M_.coeff(i, i) > 0;
+  if (definite && request.kind == Kind::Lowest && K_.rows() <= kDenseLimit &&
+      request.count + 2 >= withMass) {
+    GyroscopicModeResult dense =
+        denseGyroscopicModes(Eigen::MatrixXd(K_), Eigen::MatrixXd(G_), Eigen::MatrixXd(M_));
+    if (!dense.ok()) return finish(dense.status, "dense state form: " + dense.message);
+    std::vector<Index> keep;
+    for (Index q = 0; q < std::min<Index>(request.count, dense.size()); ++q) keep.push_back(q);
+    selectModes(dense, keep);
+    takeModes(res, dense);
+    if (res.size() == 0) return finish(SolveStatus::Success, "dense state form: no finite pair");
+    res.sturmOmega = res.omega(res.size() - 1) * (1.0 + options_.sturmMargin);
+    res.sturmCount = ss.count(res.sturmOmega);
+    if (res.sturmCount != res.size())
+      return finish(SolveStatus::SturmMismatch, "dense state form: " + std::to_string(res.size()) +
+                                                    " pairs below omega = " + fmt(res.sturmOmega) +
+                                                    ", the inertia counts " +
+                                                    std::to_string(res.sturmCount));
+    return finish(SolveStatus::Success, "dense state form: every pair of the " +
+                                            std::to_string(withMass) +
+                                            " DOFs with mass, Sturm count verified");
+  }
+
   const double wLow = request.kind == Kind::Band ? toOmega(request.lowerHz) : 0.0;
   const double wMax = request.kind == Kind::Lowest ? kInf : toOmega(request.upperHz);
   Index target = request.kind == Kind::Lowest ? request.count : -1;
@@ -426,15 +458,7 @@ GyroscopicModeResult GyroscopicModeSolver::solve(const ModeRequest& request) {
     if (in) keep.push_back(q);
   }
   selectModes(modes, keep);
-  res.omega = modes.omega;
-  res.frequenciesHz = modes.frequenciesHz;
-  res.eigenvalues = modes.eigenvalues;
-  res.shapes = modes.shapes;
-  res.leftShapes = modes.leftShapes;
-  res.backwardErrors = modes.backwardErrors;
-  res.signature = modes.signature;
-  res.negativeSignatureCount = modes.negativeSignatureCount;
-  res.unstableCount = modes.unstableCount;
+  takeModes(res, modes);
   if (checkCount >= 0) {
     res.sturmCount = checkCount;
     res.sturmOmega = checkOmega;

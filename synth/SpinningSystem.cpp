@@ -42,46 +42,6 @@ Eigen::VectorXd staticSolve(const SparseMatrix& K, const SparseMatrix& M,
   return u;
 }
 
-/// The pairs the request asks for. ARPACK needs nev + 1 < dim(OP): a request for (nearly) every
-/// pair of a small model is solved densely on the state form instead, and counted all the same.
-eig::GyroscopicModeResult solveGyroscopic(const SpinningSystem& sys,
-                                          const eig::ModeRequest& request,
-                                          const eig::GyroscopicModeOptions& options) {
-  constexpr Index kDenseLimit = 600;
-  const Index n = sys.K.rows();
-  Index withMass = 0;
-  for (Index i = 0; i < n; ++i) withMass += sys.M.coeff(i, i) > 0;
-  const bool every =
-      request.kind == eig::ModeRequest::Kind::Lowest && request.count + 2 >= withMass;
-  if (!every || n > kDenseLimit)
-    return eig::GyroscopicModeSolver(sys.K, sys.G, sys.M, options).solve(request);
-  eig::GyroscopicModeResult res = eig::denseGyroscopicModes(
-      Eigen::MatrixXd(sys.K), Eigen::MatrixXd(sys.G), Eigen::MatrixXd(sys.M));
-  if (!res.ok()) return res;
-  const Index keep = std::min<Index>(request.count, res.size());
-  if (keep < res.size()) { // the lowest `keep` pairs
-    res.omega.conservativeResize(keep);
-    res.frequenciesHz.conservativeResize(keep);
-    res.eigenvalues.conservativeResize(keep);
-    res.shapes.conservativeResize(Eigen::NoChange, keep);
-    res.leftShapes.conservativeResize(Eigen::NoChange, keep);
-    res.backwardErrors.conservativeResize(keep);
-    res.signature.conservativeResize(keep);
-  }
-  if (keep > 0) {
-    eig::GyroscopicInertia count(sys.K, sys.G, sys.M);
-    res.sturmOmega = res.omega[keep - 1] * (1 + options.sturmMargin);
-    res.sturmCount = count.negativeCount(res.sturmOmega);
-    if (res.sturmCount != keep) {
-      res.status = eig::SolveStatus::SturmMismatch;
-      res.message = "dense state form: " + std::to_string(keep) +
-                    " pairs below omega = " + std::to_string(res.sturmOmega) +
-                    ", the inertia counts " + std::to_string(res.sturmCount);
-    }
-  }
-  return res;
-}
-
 } // namespace
 
 SpinningSystem spinningSystem(const fem::Model& model, const fem::StructuralMatrices& g,
@@ -118,7 +78,7 @@ ComplexModes extractComplexModes(const fem::Model& model, const fem::StructuralM
 
   eig::GyroscopicModeOptions go;
   go.progress = progress;
-  eig::GyroscopicModeResult res = solveGyroscopic(sys, request, go);
+  eig::GyroscopicModeResult res = eig::GyroscopicModeSolver(sys.K, sys.G, sys.M, go).solve(request);
   if (!res.ok()) {
     std::string hint;
     if (res.status == eig::SolveStatus::FactorizationFailed)
@@ -189,7 +149,8 @@ CampbellTable campbellTable(const fem::Model& model, const fem::StructuralMatric
     }
     const SpinningSystem sys = spinningSystem(model, g, a, o);
     eig::GyroscopicModeOptions go;
-    const eig::GyroscopicModeResult res = solveGyroscopic(sys, request, go);
+    const eig::GyroscopicModeResult res =
+        eig::GyroscopicModeSolver(sys.K, sys.G, sys.M, go).solve(request);
     if (!res.ok())
       throw ModeExtractionError("Campbell diagram at spin rate " + std::to_string(spinRates[r]) +
                                 ": " + res.message);
