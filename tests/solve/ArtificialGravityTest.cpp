@@ -4,6 +4,7 @@
 // equilibrium, and the inputs it refuses.
 #include "solve/ArtificialGravitySystem.hpp"
 
+#include "Eq40Reference.hpp"
 #include "RungeKutta4.hpp"
 
 #include "fem/ConstrainedSystem.hpp"
@@ -89,24 +90,8 @@ TEST(ArtificialGravity, Figure19LoadsMatchTheSimultaneousSolutionOfEq40) {
   ap.component = spinningComponent(kEq40, kW, false, 2); // eq. 40 has no centrifugal tension
   solve::ArtificialGravitySystem sys(st, {ap}, {stepForce(Vector3d(0, Mc * a0, 0))});
 
-  // Eq. 40 directly: s' = A s + b, s = [U; U'], solved as s(t) = A^-1 (e^{At} - I) b by the
-  // eigen-decomposition of the 4 x 4 A (independent of flexdyn's complex modes).
-  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-  A(0, 2) = A(1, 3) = 1;
-  A(2, 0) = -(kK1 - kM1 * kW * kW) / kM1;
-  A(3, 1) = -(kK2 - kM1 * kW * kW) / kM1;
-  A(2, 3) = 2 * kW; // -M^-1 G, G = [0 -2 M w; 2 M w 0]
-  A(3, 2) = -2 * kW;
-  const Eigen::Vector4d b(0, 0, 0, -a0); // M^-1 [0; -M1 R''_o2]
-  Eigen::EigenSolver<Eigen::Matrix4d> es(A);
-  const Eigen::Matrix4cd V = es.eigenvectors(), Vi = V.inverse();
-  const Eigen::Vector4cd lam = es.eigenvalues();
-  const Eigen::Vector4d s0 = A.partialPivLu().solve(b);
-  auto reference = [&](double t) { // spring forces on the centre: k1 U1, k2 U2
-    const Eigen::Vector4cd e = (lam * t).array().exp();
-    const Eigen::Vector4d s = (V * e.asDiagonal() * Vi).real() * s0 - s0;
-    return Eigen::Vector2d(kK1 * s[0], kK2 * s[1]);
-  };
+  // Eq. 40 directly, with the same base acceleration.
+  const test::Eq40Reference reference(kM1, kK1, kK2, kW, a0);
 
   Eigen::VectorXd y = sys.steadyState();
   solve::SpinningSnapshot snap;

@@ -6,10 +6,10 @@
 // shipped data/scenarios/spinning_station.toml; every key the spinning station does not take is a
 // one-line error naming file:line:column and the key, with nothing written.
 #include "synth/detail/Hdf5.hpp"
+#include "tests/solve/Eq40Reference.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -64,33 +64,6 @@ rtol = 1e-11
 atol = 1e-13
 summary_interval = 1.0
 )";
-
-/// The spring forces k1 U1, k2 U2 of eq. 40 solved directly: s' = A s + b, s = [U; U'],
-/// s(t) = A^-1 (e^{At} - I) b by the eigen-decomposition of the 4 x 4 A.
-struct Eq40 {
-  Eigen::Matrix4cd V, Vi;
-  Eigen::Vector4cd lam;
-  Eigen::Vector4d s0;
-  Eq40() {
-    Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-    A(0, 2) = A(1, 3) = 1;
-    A(2, 0) = -(kK1 - kM1 * kW * kW) / kM1;
-    A(3, 1) = -(kK2 - kM1 * kW * kW) / kM1;
-    A(2, 3) = 2 * kW; // -M^-1 G, G = [0 -2 M w; 2 M w 0]
-    A(3, 2) = -2 * kW;
-    const Eigen::Vector4d b(0, 0, 0, -kA0); // M^-1 [0; -M1 R''_o2]
-    Eigen::EigenSolver<Eigen::Matrix4d> es(A);
-    V = es.eigenvectors();
-    Vi = V.inverse();
-    lam = es.eigenvalues();
-    s0 = A.partialPivLu().solve(b);
-  }
-  Eigen::Vector2d operator()(double t) const {
-    const Eigen::Vector4cd e = (lam * t).array().exp();
-    const Eigen::Vector4d s = (V * e.asDiagonal() * Vi).real() * s0 - s0;
-    return Eigen::Vector2d(kK1 * s[0], kK2 * s[1]);
-  }
-};
 
 class SpinningSimulate : public ::testing::Test {
 protected:
@@ -150,7 +123,7 @@ TEST_F(SpinningSimulate, Figure19LoadsByBothMethodsAreTheSimultaneousSolutionOfE
   const flexdyn::solve::ResultsReader res(dir_ / "fig19.h5");
   const std::vector<double> t = res.read("/time").values;
   ASSERT_EQ(t.size(), 501u);
-  const Eq40 reference;
+  const flexdyn::test::Eq40Reference reference(kM1, kK1, kK2, kW, kA0);
   // The steady pull outward: the mass at its deflected radius r1 + u_s, (k1 - M1 w^2) u_s =
   // M1 w^2 r1, pulls with k1 u_s (by both methods; the first output is the steady spin).
   const double us = kM1 * kW * kW * kR1 / (kK1 - kM1 * kW * kW);
