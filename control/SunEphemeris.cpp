@@ -31,10 +31,11 @@ SunPosition sunPosition(double jd) {
   const double lambda = L + (1.915 * std::sin(g) + 0.020 * std::sin(2 * g)) * kRad;
   const double eps = (23.439 - 0.0000004 * n) * kRad;
   const double R = 1.00014 - 0.01671 * std::cos(g) - 0.00014 * std::cos(2 * g); // au
-  // Rates per day, to radians per second.
-  const double perDay = kRad / 86400;
+  // d lambda / dt: the mean longitude's rate plus the equation of the centre's, in deg/day
+  // (dg/dt in rad/day inside the derivative of the sines), to rad/s.
   const double lambdaDot =
-      (0.9856474 + (1.915 * std::cos(g) + 0.040 * std::cos(2 * g)) * 0.9856003) * perDay;
+      (0.9856474 + (1.915 * std::cos(g) + 0.040 * std::cos(2 * g)) * 0.9856003 * kRad) * kRad /
+      86400;
 
   SunPosition s;
   const double cl = std::cos(lambda), sl = std::sin(lambda);
