@@ -1,12 +1,13 @@
 // Brouwer-Lyddane orbit against references written here:
-//  - the J2 closed-form secular rates (Vallado, Fundamentals of Astrodynamics, 4th ed.,
-//    eq. 9-41), measured from the propagator's positions over many orbits;
+//  - the J2 closed-form secular rates (e.g. Vallado, Fundamentals of Astrodynamics and
+//    Applications, 4th ed., ch. 9), measured from the propagator's positions over many orbits;
 //  - a numerical integration of the J2-J5 zonal problem (classical RK4, step 5 s, checked by
 //    Richardson against 10 s), started from the propagator's osculating state at the epoch
 //    (the mean-to-osculating conversion), over one day and over a month;
 //  - regularity at e = 0 and i = 0, the velocity as the derivative of the position, and the
 //    typed errors for bad input.
 #include "control/BrouwerLyddane.hpp"
+#include "control/detail/ZonalGravity.hpp" // the LVLH reference's field, checked here too
 
 #include <gtest/gtest.h>
 
@@ -44,8 +45,8 @@ EarthZonalModel j2Only() {
   return m;
 }
 
-// Zonal acceleration J2..J5 in the explicit component forms (Vallado eq. 8-29 style), with
-// u = z/r: independent of the library's Legendre recursion.
+// Zonal acceleration J2..J5 in explicit component forms, with u = z/r (independent of the
+// library's Legendre recursion; checked against the potential's gradient below).
 Vec zonalAcceleration(const Vec& p, const EarthZonalModel& E) {
   const double r = p.norm(), u = p.z() / r, u2 = u * u;
   const Vec rh = p / r;
@@ -87,7 +88,7 @@ std::vector<Sample> integrate(const Vec& r0, const Vec& v0, const EarthZonalMode
   return out;
 }
 
-// Osculating elements of a state (two-body, Vallado algorithm 9), here independently.
+// Osculating elements of a state (the two-body relations), here independently.
 struct Elements {
   double a, e, i, raan, argp, M;
   Vec eVector;
@@ -143,7 +144,8 @@ MeasuredRates measure(const BrouwerLyddane& bl, double days, double dt) {
   return {unwrappedSlope(t, raan), unwrappedSlope(t, argp), unwrappedSlope(t, M)};
 }
 
-// J2 closed forms: n, Omega', omega', M' to first order in J2 (Vallado eq. 9-41).
+// J2 closed forms: n, Omega', omega', M' to first order in J2 (e.g. Vallado, Fundamentals of
+// Astrodynamics and Applications, 4th ed., ch. 9).
 struct ClosedForm {
   double n, raan, argp, M;
 };
@@ -157,6 +159,32 @@ ClosedForm j2ClosedForm(const OrbitalElements& m, const EarthZonalModel& E) {
 }
 
 } // namespace
+
+TEST(BrouwerLyddane, ReferenceFieldIsTheGradientOfThePotential) {
+  // U = -mu/r sum_n J_n (R/r)^n P_n(z/r) (the zonal part), differentiated by central
+  // differences over 10 m: the reference field above and the library's (detail::) agree.
+  const EarthZonalModel E;
+  auto U = [&](const Vec& p) {
+    const double r = p.norm(), u = p.z() / r, q = E.radius / r;
+    const double P2 = (3 * u * u - 1) / 2, P3 = (5 * u * u * u - 3 * u) / 2;
+    const double P4 = (35 * std::pow(u, 4) - 30 * u * u + 3) / 8;
+    const double P5 = (63 * std::pow(u, 5) - 70 * u * u * u + 15 * u) / 8;
+    return -E.mu / r *
+           (E.j2 * q * q * P2 + E.j3 * std::pow(q, 3) * P3 + E.j4 * std::pow(q, 4) * P4 +
+            E.j5 * std::pow(q, 5) * P5);
+  };
+  for (const Vec& p : {Vec(6.9e6, 0.4e6, 1.1e6), Vec(-2e6, 3e6, -6e6), Vec(1e5, -2e5, 7.2e6)}) {
+    Vec grad;
+    for (int k = 0; k < 3; ++k) {
+      const Vec h = 10 * Vec::Unit(k);
+      grad[k] = (U(p + h) - U(p - h)) / 20;
+    }
+    const Vec central = -E.mu * p / std::pow(p.norm(), 3);
+    EXPECT_LT((zonalAcceleration(p, E) - central - grad).norm(), 1e-11); // J5 part ~1e-6
+    EXPECT_LT((flexdyn::control::detail::zonalAcceleration(p, E) - zonalAcceleration(p, E)).norm(),
+              1e-14 * central.norm());
+  }
+}
 
 TEST(BrouwerLyddane, SecularRatesMeasuredFromOutputMatchJ2ClosedForms) {
   // An orbit where the J2^2 and J4 secular terms are below 0.05 % of the J2 ones (a = 16 000
