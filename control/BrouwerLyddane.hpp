@@ -9,7 +9,7 @@
 // to an equinox; position and velocity come out in the Cartesian axes of that equator and
 // equinox: x towards the equinox, z along the Earth's polar axis. flexdyn uses the equator
 // and equinox of date of the epoch (the axes of control::sunPosition), held fixed over a run
-// (precession, 1.4e-4 deg/day, is neglected).
+// (precession, 0.014 deg/yr, is neglected).
 //
 // Mean elements. Input elements are Brouwer's mean ("double-primed") elements at the epoch
 // t = 0: the secular part of the motion, without the short-period (mean anomaly) and
