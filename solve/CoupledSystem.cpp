@@ -896,9 +896,17 @@ void CoupledSystem::massMatrix(const double* y, Eigen::MatrixXd& out) {
 }
 
 std::vector<double> CoupledSystem::forceJumps() const {
+  return forceTimes(&ForceHistory::jumps);
+}
+
+std::vector<double> CoupledSystem::forceBreakpoints() const {
+  return forceTimes(&ForceHistory::breakpoints);
+}
+
+std::vector<double> CoupledSystem::forceTimes(HistoryTimes of) const {
   std::vector<double> t;
-  auto add = [&t](const ForceHistory& h) {
-    const std::vector<double> j = h.jumps();
+  auto add = [&t, of](const ForceHistory& h) {
+    const std::vector<double> j = (h.*of)();
     t.insert(t.end(), j.begin(), j.end());
   };
   for (const Force& F : forces_) add(F.spec.history);

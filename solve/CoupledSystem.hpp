@@ -145,6 +145,9 @@ public:
   std::size_t forceCount() const { return forces_.size(); }
   /// Times at which an applied force or a hinge torque jumps (steps), sorted, without repeats.
   std::vector<double> forceJumps() const;
+  /// Times at which an applied force or a hinge torque, or its slope, is discontinuous
+  /// (ForceHistory::breakpoints), sorted, without repeats.
+  std::vector<double> forceBreakpoints() const;
   /// Rigid speeds held at zero (the station's rigid_dofs / planar mask), 0..5.
   bool rigidLocked(int axis) const { return locked_[static_cast<std::size_t>(axis)]; }
 
@@ -268,6 +271,10 @@ private:
   void addAccelerationStiffening(const double* y);
   /// Inertial wrench -[F; T] (appendage axes, about the interface) of the points in `inv`.
   Wrench modalAcceleration(const Part& p, const BodyInvariants& inv, const double* y) const;
+  /// ForceHistory::jumps or ForceHistory::breakpoints.
+  using HistoryTimes = std::vector<double> (ForceHistory::*)() const;
+  /// The union of `of` over the forces' and hinge torques' histories, sorted, without repeats.
+  std::vector<double> forceTimes(HistoryTimes of) const;
 
   std::string stationName_;
   std::vector<std::int64_t> stationModes_;

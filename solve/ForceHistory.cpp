@@ -269,6 +269,39 @@ std::vector<double> ForceHistory::jumps() const {
   return t;
 }
 
+std::vector<double> ForceHistory::breakpoints() const {
+  std::vector<double> t;
+  for (const ForceTerm& term : terms_)
+    std::visit(
+        [&t](const auto& f) {
+          using T = std::decay_t<decltype(f)>;
+          if constexpr (std::is_same_v<T, StepForce>) {
+            if (f.magnitude != 0.0) t.push_back(f.start);
+          } else if constexpr (std::is_same_v<T, TrianglePulse>) {
+            if (f.peak != 0.0)
+              for (double s : {0.0, 0.5 * f.duration, f.duration}) t.push_back(f.start + s);
+          } else if constexpr (std::is_same_v<T, HalfSinePulse>) {
+            if (f.magnitude != 0.0) {
+              t.push_back(f.start);
+              t.push_back(f.start + f.duration);
+            }
+          } else {
+            // Slope of segment i (before knot 0 and after the last: 0, the values held).
+            const size_t n = f.time.size();
+            const auto slope = [&f, n](size_t i) {
+              return i == 0 || i == n ? 0.0
+                                      : (f.value[i] - f.value[i - 1]) / (f.time[i] - f.time[i - 1]);
+            };
+            for (size_t i = 0; i < n; ++i)
+              if (slope(i) != slope(i + 1)) t.push_back(f.start + f.time[i]);
+          }
+        },
+        term);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
+}
+
 std::string ForceHistory::describe() const {
   if (terms_.empty()) return "0";
   std::string out;

@@ -89,6 +89,10 @@ public:
   /// Times at which the value jumps (the steps' start times), sorted, without repeats. Every
   /// other term is continuous.
   std::vector<double> jumps() const;
+  /// Times at which the value or the slope is discontinuous, sorted, without repeats: the jumps,
+  /// a pulse's start and end (and a triangle's peak), a table's knots where the slope changes.
+  /// Between them the history is smooth.
+  std::vector<double> breakpoints() const;
 
   const std::vector<ForceTerm>& terms() const { return terms_; }
   /// The history written back in the spec grammar (CSV tables by path).

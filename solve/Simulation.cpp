@@ -79,6 +79,7 @@ public:
     return s_.snapshot(t, y, out);
   }
   void holdMass(bool hold) override { s_.freezeMass(hold); }
+  std::vector<double> breakpoints() const override { return s_.forceBreakpoints(); }
 };
 
 /// The spinning station; its snapshot in Snapshot's terms.
@@ -109,19 +110,22 @@ struct UserData {
   long lastUpdate = -1;
   EvaluationStatus last = EvaluationStatus::Ok;
   double lastTime = 0;
+  double from = -HUGE_VAL, to = HUGE_VAL; // force times of the current segment (Segment)
 };
 
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* u = static_cast<UserData*>(data);
   if (u->massUpdateSteps > 0) { // the report's "updated at multiples of this interval"
     long nst = 0;
-    CVodeGetNumSteps(u->cvode, &nst);
+    if (CVodeGetNumSteps(u->cvode, &nst) != CV_SUCCESS) return -1;
     const bool refresh = u->lastUpdate < 0 || nst - u->lastUpdate >= u->massUpdateSteps;
     if (refresh) u->lastUpdate = nst;
     u->system->holdMass(!refresh);
   }
+  // Each side of a breakpoint sees its own forces, also at the stop and in CVODE's trial steps.
+  const double tf = std::min(std::max(static_cast<double>(t), u->from), u->to);
   const EvaluationStatus st =
-      u->system->derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+      u->system->derivatives(tf, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   if (st == EvaluationStatus::Ok) return 0;
   u->last = st;
   u->lastTime = t;
@@ -195,6 +199,48 @@ struct Recorder {
   }
 };
 
+/// Times within round-off of each other (900 x 0.1 is not 90).
+bool near(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+}
+
+/// A stretch of a CVODE run between breakpoints: integrated to `end`, its forces evaluated at
+/// times held in [from, to], after the breakpoint before it and before the one after it.
+struct Segment {
+  double end, from, to;
+};
+
+/// The segments of [0, duration] at the sorted breakpoints. Breakpoints within round-off of each
+/// other are one; one within round-off of a print time is taken at that time; those at 0 or at
+/// the end only choose the side of the forces.
+std::vector<Segment> segmentsOf(const std::vector<double>& breakpoints,
+                                const std::vector<double>& times, double duration) {
+  std::vector<Segment> segments;
+  double from = -HUGE_VAL, to = HUGE_VAL;
+  for (std::size_t i = 0; i < breakpoints.size();) {
+    const double first = breakpoints[i];
+    double last = first;
+    while (++i < breakpoints.size() && near(breakpoints[i], last)) last = breakpoints[i];
+    double at = first;
+    const auto k = std::lower_bound(times.begin(), times.end(), first);
+    if (k != times.end() && near(*k, first))
+      at = *k;
+    else if (k != times.begin() && near(*(k - 1), first))
+      at = *(k - 1);
+    if (at >= times.back()) {
+      to = std::nextafter(first, -HUGE_VAL);
+      break;
+    }
+    if (at > 0 && (segments.empty() || segments.back().end != at))
+      segments.push_back({at, from, std::nextafter(first, -HUGE_VAL)});
+    from = last;
+  }
+  segments.push_back({duration, from, to});
+  return segments;
+}
+
+/// CVODE from y0 over the print times, stopped and restarted (CVodeReInit: a new multistep
+/// history) at every breakpoint of the system's forces, so that no step straddles one.
 void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
               const std::vector<double>& times, Recorder& out) {
   SimulationResult& res = out.res;
@@ -221,42 +267,73 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
     cv.ls = SUNLinSol_Dense(cv.y, cv.A, cv.ctx); // Newton, difference-quotient Jacobian
     check(CVodeSetLinearSolver(cv.mem, cv.ls, cv.A), "CVodeSetLinearSolver");
   }
+  const std::vector<Segment> segments = segmentsOf(system.breakpoints(), times, o.duration);
+  std::size_t p = 0;
+  ud.from = segments[0].from;
+  ud.to = segments[0].to;
   check(CVodeSetMaxNumSteps(cv.mem, 100000000L), "CVodeSetMaxNumSteps");
-  check(CVodeSetStopTime(cv.mem, o.duration), "CVodeSetStopTime");
+  check(CVodeSetStopTime(cv.mem, segments[0].end), "CVodeSetStopTime");
   if (o.maxStep > 0) check(CVodeSetMaxStep(cv.mem, o.maxStep), "CVodeSetMaxStep");
   // A step near round-off of t is a diverging or ill-scaled problem, not one to crawl through.
   check(CVodeSetMinStep(cv.mem, 1e-14 * o.duration), "CVodeSetMinStep");
   check(CVodeSetErrFile(cv.mem, nullptr), "CVodeSetErrFile"); // the failure is reported below
 
+  // CVodeReInit zeroes the counters: they are summed over the segments.
+  const auto count = [&] {
+    long c = 0;
+    check(CVodeGetNumSteps(cv.mem, &c), "CVodeGetNumSteps");
+    res.steps += c;
+    check(CVodeGetNumRhsEvals(cv.mem, &c), "CVodeGetNumRhsEvals");
+    res.rhsEvaluations += c;
+    check(CVodeGetNumErrTestFails(cv.mem, &c), "CVodeGetNumErrTestFails");
+    res.failedSteps += c;
+  };
+  // The next segment from the state at t, its start.
+  const auto restart = [&](sunrealtype t) {
+    count();
+    ++p;
+    check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
+    check(CVodeSetStopTime(cv.mem, segments[p].end), "CVodeSetStopTime");
+    ud.from = segments[p].from;
+    ud.to = segments[p].to;
+    ud.lastUpdate = -1;
+    ++res.restarts;
+  };
+  sunrealtype t = 0;
+  // To tout (a print time by dense output, or the segment's end); false, with the failure
+  // recorded, if CVODE fails.
+  const auto advance = [&](double tout) {
+    const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
+    if (flag >= 0) return true;
+    sunrealtype tcur = t;
+    if (CVodeGetCurrentTime(cv.mem, &tcur) != CV_SUCCESS) tcur = t;
+    if (ud.last != EvaluationStatus::Ok && flag == CV_RHSFUNC_FAIL)
+      out.fail(Recorder::statusOf(ud.last), ud.lastTime, Recorder::describe(ud.last));
+    else
+      out.fail(SimulationStatus::IntegratorFailure, tcur,
+               std::string("CVODE ") + CVodeGetReturnFlagName(flag) +
+                   (ud.last != EvaluationStatus::Ok
+                        ? " (last evaluation: " + Recorder::describe(ud.last) + ")"
+                        : std::string()) +
+                   (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE
+                        ? " (repeated failures, or the smallest step allowed, 1e-14 of the "
+                          "duration): the response diverges, or a load or property is far out "
+                          "of scale"
+                        : std::string()));
+    return false;
+  };
   Eigen::VectorXd y(n);
   for (std::size_t k = 1; k < times.size(); ++k) {
-    sunrealtype t = 0;
-    const int flag = CVode(cv.mem, times[k], cv.y, &t, CV_NORMAL); // dense output at t_k
-    if (flag < 0) {
-      sunrealtype tcur = t;
-      CVodeGetCurrentTime(cv.mem, &tcur);
-      if (ud.last != EvaluationStatus::Ok && flag == CV_RHSFUNC_FAIL)
-        out.fail(Recorder::statusOf(ud.last), ud.lastTime, Recorder::describe(ud.last));
-      else
-        out.fail(SimulationStatus::IntegratorFailure, tcur,
-                 std::string("CVODE ") + CVodeGetReturnFlagName(flag) +
-                     (ud.last != EvaluationStatus::Ok
-                          ? " (last evaluation: " + Recorder::describe(ud.last) + ")"
-                          : std::string()) +
-                     (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE
-                          ? " (repeated failures, or the smallest step allowed, 1e-14 of the "
-                            "duration): the response diverges, or a load or property is far out "
-                            "of scale"
-                          : std::string()));
-      break;
-    }
+    bool ok = true;
+    while (ok && p + 1 < segments.size() && segments[p].end < times[k])
+      if ((ok = advance(segments[p].end))) restart(t);
+    if (!ok || !advance(times[k])) break;
     y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n);
     if (!out.output(times[k], y)) break;
     if (o.progress) o.progress(times[k], times[k] / o.duration);
+    if (p + 1 < segments.size() && segments[p].end == times[k]) restart(t);
   }
-  CVodeGetNumSteps(cv.mem, &res.steps);
-  CVodeGetNumRhsEvals(cv.mem, &res.rhsEvaluations);
-  CVodeGetNumErrTestFails(cv.mem, &res.failedSteps);
+  count();
 }
 
 void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
@@ -272,9 +349,6 @@ void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulati
   // at most o.step, so that a step load starts on a step boundary. A jump within round-off of a
   // print time (900 x 0.1 is not 90) is taken at that time.
   const std::vector<double> jumps = system.forceJumps();
-  const auto near = [](double a, double b) {
-    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
-  };
   struct Piece {
     double end;
     std::optional<double> jump; // a force steps at the end

@@ -59,6 +59,7 @@ struct SimulationResult {
   std::vector<Eigen::VectorXd> states; // y at each output time
   std::vector<Snapshot> snapshots;     // accelerations and loads at each output time
   long steps = 0, rhsEvaluations = 0, failedSteps = 0;
+  long restarts = 0; // CVODE restarts at the histories' breakpoints (fixed step: 0)
   double wallSeconds = 0;
 };
 
@@ -69,6 +70,9 @@ public:
   virtual Eigen::Index stateSize() const = 0;
   /// y' = F(t, y); no heap allocation.
   virtual EvaluationStatus derivatives(double t, const double* y, double* ydot) = 0;
+  /// Times at which F is not smooth in t (the applied histories' breakpoints), sorted: CVODE
+  /// stops and restarts at each.
+  virtual std::vector<double> breakpoints() const { return {}; }
   /// Accelerations and loads at an output time.
   virtual EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) = 0;
   /// mass_update_steps: hold the mass matrix (true) or refresh it at the next evaluation.
