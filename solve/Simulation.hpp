@@ -3,10 +3,11 @@
 // specified integration time interval"). By SUNDIALS CVODE: Adams-Moulton with fixed-point
 // iteration (non-stiff) by default, BDF with Newton and a dense linear solver as an option; error
 // control by relative and absolute tolerances, an optional maximum step, output at a fixed print
-// interval from CVODE's dense output (CV_NORMAL, stop time at the end). Or fixed-step Newmark or
-// generalized-alpha (solve/NewmarkIntegrator.hpp, the report's fixed interval): the step is the
-// given one shortened so that a whole number of steps fills each print interval; rtol/atol set
-// its Newton test.
+// interval from CVODE's dense output (CV_NORMAL, stop time at the end); a stop and a restart
+// (CVodeReInit) at each breakpoint of the forces (FirstOrderSystem::breakpoints). Or fixed-step
+// Newmark or generalized-alpha (solve/NewmarkIntegrator.hpp, the report's fixed interval): the
+// step is the given one shortened so that a whole number of steps fills each print interval, cut
+// at the forces' jumps; rtol/atol set its Newton test.
 // The spinning station (solve/ArtificialGravitySystem.hpp) is integrated by the same CVODE
 // driver, over FirstOrderSystem; its snapshots fill Snapshot's rigid accelerations, interface
 // loads and forces.
