@@ -59,7 +59,11 @@ endfunction()
 flexdyn_library(flexdyn_fem fem Eigen3::Eigen)
 flexdyn_library(flexdyn_eigen eigen flexdyn_fem suitesparse_arpack)
 flexdyn_library(flexdyn_synth synth flexdyn_eigen HDF5::HDF5)
-flexdyn_library(flexdyn_solve solve flexdyn_synth SUNDIALS::cvode tomlplusplus::tomlplusplus)
+# control: blocks with states (drives, CMG, jets), orbit, sun and guidance; Eigen only, so that
+# solve composes them with the structure.
+flexdyn_library(flexdyn_control control Eigen3::Eigen)
+flexdyn_library(flexdyn_solve solve flexdyn_synth flexdyn_control SUNDIALS::cvode
+                tomlplusplus::tomlplusplus)
 set(FLEXDYN_TOP flexdyn_solve)
 
 file(GLOB_RECURSE tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/flexdyn/*.cpp)
@@ -71,7 +75,7 @@ enable_testing()
 include(GoogleTest)
 # One test executable per test file (tests/<module>/<Name>Test.cpp -> test_<module>_<Name>Test),
 # so that a module's tests build and fail independently.
-foreach(module fem eigen synth solve tools)
+foreach(module fem eigen synth control solve tools)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*Test.cpp)
   foreach(src ${test_srcs})
     get_filename_component(stem ${src} NAME_WE)

@@ -56,9 +56,8 @@ BodyInvariants bodyInvariants(const synth::ComponentModes& c, const Eigen::Vecto
   return assemble(synth::rigidBodyVectors(c, point), columns(c, modes), c.mass, point);
 }
 
-BodyInvariants partInvariants(const synth::ComponentModes& c, const Eigen::Vector3d& point,
-                              const std::vector<std::int64_t>& modes,
-                              const std::vector<std::int64_t>& grids) {
+Eigen::SparseMatrix<double> partMass(const synth::ComponentModes& c,
+                                     const std::vector<std::int64_t>& grids) {
   std::unordered_set<std::int64_t> keep;
   for (std::int64_t g : grids) {
     synth::gridPosition(c, g);
@@ -74,7 +73,14 @@ BodyInvariants partInvariants(const synth::ComponentModes& c, const Eigen::Vecto
         t.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
   Eigen::SparseMatrix<double> Mp(c.mass.rows(), c.mass.cols());
   Mp.setFromTriplets(t.begin(), t.end());
-  return assemble(synth::rigidBodyVectors(c, point), columns(c, modes), Mp, point, false);
+  return Mp;
+}
+
+BodyInvariants partInvariants(const synth::ComponentModes& c, const Eigen::Vector3d& point,
+                              const std::vector<std::int64_t>& modes,
+                              const std::vector<std::int64_t>& grids) {
+  return assemble(synth::rigidBodyVectors(c, point), columns(c, modes), partMass(c, grids), point,
+                  false);
 }
 
 Eigen::VectorXd ModalProperties::stiffness() const {
@@ -86,8 +92,7 @@ Eigen::VectorXd ModalProperties::viscous() const {
 }
 
 ModalProperties modalProperties(const synth::ComponentModes& c,
-                                const std::vector<std::int64_t>& modes,
-                                const BodyInvariants& inv) {
+                                const std::vector<std::int64_t>& modes, const BodyInvariants& inv) {
   ModalProperties p;
   const auto n = static_cast<Eigen::Index>(modes.size());
   p.omega.resize(n);

@@ -42,6 +42,11 @@ Eigen::MatrixXd gridModeShapes(const synth::ComponentModes& c, std::int64_t grid
 BodyInvariants bodyInvariants(const synth::ComponentModes& c, const Eigen::Vector3d& point,
                               const std::vector<std::int64_t>& modes);
 
+/// S M: the rows of the mass matrix of the DOFs on `grids` (every column), zero elsewhere.
+/// Throws std::invalid_argument for a grid that is not in the component.
+Eigen::SparseMatrix<double> partMass(const synth::ComponentModes& c,
+                                     const std::vector<std::int64_t>& grids);
+
 /// Invariants about `point` of the points on `grids` only (the part outboard of a section
 /// cut): [D Psi]^T S M [D Psi] with S selecting the rows of those grids, so that its first six
 /// rows give the inertial wrench of the part, M(part, :) a, exactly for a lumped or a

@@ -1,10 +1,12 @@
 #include "solve/ArtificialGravitySystem.hpp"
 
 #include "fem/CrossProductMatrix.hpp"
+#include "synth/ModalInvariants.hpp"
 
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <unordered_set>
 
 namespace flexdyn::solve {
 
@@ -45,7 +47,108 @@ Eigen::MatrixXd sigmaFields(const synth::ComponentModes& c, const Vector3d& poin
   return F;
 }
 
+/// A X for a real sparse A and complex X; zero when A is empty (an effect left out).
+Eigen::MatrixXcd times(const Eigen::SparseMatrix<double>& A, const Eigen::MatrixXcd& X) {
+  if (A.nonZeros() == 0) return Eigen::MatrixXcd::Zero(X.rows(), X.cols());
+  Eigen::MatrixXcd out(A.rows(), X.cols());
+  out.real() = A * Eigen::MatrixXd(X.real());
+  out.imag() = A * Eigen::MatrixXd(X.imag());
+  return out;
+}
+
+/// sum_g x_g x f_g over the translations of the grids in `grids` (all when null): the moment of
+/// the steady force f about the points' displacements, per column of X (3 x columns).
+Eigen::MatrixXcd arms(const synth::ComponentModes& c, const Eigen::MatrixXcd& X,
+                      const Eigen::VectorXd& f, const std::unordered_set<std::int64_t>* grids) {
+  Eigen::MatrixXcd out = Eigen::MatrixXcd::Zero(3, X.cols());
+  for (std::size_t i = 0; i + 2 < c.dofs.size(); ++i) { // T1, T2, T3 of each grid, T1 first
+    if (c.dofs[i].component != 1 || c.dofs[i + 2].grid != c.dofs[i].grid ||
+        c.dofs[i + 2].component != 3 || (grids && !grids->count(c.dofs[i].grid)))
+      continue;
+    const auto r = static_cast<Index>(i);
+    const Vector3d fg = f.segment<3>(r);
+    for (Index k = 0; k < X.cols(); ++k) {
+      out.col(k).real() += Vector3d(X.block<3, 1>(r, k).real()).cross(fg);
+      out.col(k).imag() += Vector3d(X.block<3, 1>(r, k).imag()).cross(fg);
+    }
+  }
+  return out;
+}
+
 } // namespace
+
+void ArtificialGravitySystem::modalTerms(const Part& p, const Eigen::MatrixXcd& mu,
+                                         const Eigen::MatrixXcd& gyro, const Eigen::MatrixXcd& soft,
+                                         const Eigen::MatrixXcd& arm, bool armInReaction,
+                                         const Eigen::MatrixXcd& reaction, Loads& l) {
+  const Eigen::MatrixXcd wG = p.w.asDiagonal() * p.GammaD, wS = p.w.asDiagonal() * p.GammaS;
+  l.Lambda = 2 * (mu * wG).real();
+  l.Lsig = 2 * (mu * wS).real();
+  // Modal acceleration load per [Z1; Z2]: -sum 2 Re((-w^2 mu + i w gamma + kappa) Y) with the
+  // damping's -g w^2 mu Z2 (from Y' = i w Y + i g w Z2 - i c).
+  l.WZ.resize(6, 2 * p.N);
+  l.RZ.resize(6, 2 * p.N);
+  for (Index k = 0; k < p.N; ++k) {
+    const std::complex<double> iw(0, p.w[k]);
+    const Eigen::Matrix<std::complex<double>, 6, 1> psi =
+        -p.w[k] * p.w[k] * mu.col(k) + iw * gyro.col(k) + soft.col(k);
+    Eigen::Matrix<std::complex<double>, 6, 1> a = Eigen::Matrix<std::complex<double>, 6, 1>::Zero();
+    a.tail<3>() = arm.col(k);
+    l.WZ.col(k) = 2 * (a - psi).real();
+    l.WZ.col(p.N + k) = 2 * (a - psi).imag() + 2 * p.g[k] * p.w[k] * p.w[k] * mu.col(k).real();
+    Eigen::Matrix<std::complex<double>, 6, 1> r = -psi;
+    if (reaction.size() > 0)
+      r = reaction.col(k);
+    else if (armInReaction)
+      r += a;
+    l.RZ.col(k) = 2 * r.real();
+    l.RZ.col(p.N + k) = 2 * r.imag();
+  }
+}
+
+void ArtificialGravitySystem::sectionLoads(Part& p, const SpinningAppendage& in,
+                                           const std::string& who, const Fields& f) {
+  const synth::ComponentModes& c = in.component;
+  const synth::ComplexInterface& ci = *c.complexModes->interface;
+  const auto nd = static_cast<Index>(c.dofs.size());
+  p.cuts = in.cuts;
+  // The model's own elastic load through a cut carries the tension's turn (K_G) only when the
+  // stiffening is in it (docs/theory.md).
+  const bool stiffened = c.complexModes->stiffening;
+  for (const SectionCut& cut : in.cuts) {
+    const std::string at = who + ": cut " + cut.name;
+    std::unordered_set<std::int64_t> outboard;
+    try {
+      synth::gridPosition(c, cut.grid);
+      for (std::int64_t g : cut.outboard) {
+        synth::gridPosition(c, g);
+        outboard.insert(g);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw CoupledSystemError(at + ": " + e.what());
+    }
+    // A = (S D_c)^T: the outboard points' rigid-body vectors about the cut grid.
+    Eigen::MatrixXd A =
+        synth::rigidBodyVectors(c.dofs, c.nodes, synth::gridPosition(c, cut.grid)).transpose();
+    for (Index i = 0; i < nd; ++i)
+      if (!outboard.count(c.dofs[static_cast<std::size_t>(i)].grid)) A.col(i).setZero();
+    Loads l;
+    l.Mrr = A * f.MD;
+    l.Psig = A * f.MDs;
+    modalTerms(p, A * f.MX, A * f.GX, A * f.KX, arms(c, f.X, ci.steadyForce, &outboard), stiffened,
+               {}, l);
+    l.steady = A * ci.steadyForce;
+    p.sections.push_back(std::move(l));
+  }
+}
+
+void ArtificialGravitySystem::loadsAt(const Part& p, const Loads& l, const double* z, Vector6d& wa,
+                                      Vector6d& wd) {
+  const Eigen::Map<const Eigen::VectorXd> Z(z, 2 * p.N);
+  wa = -l.Mrr * p.alpha - l.Psig * p.sigmaTot + l.Lambda * (p.alpha - p.alphaS) + l.Lsig * p.sigma +
+       l.WZ * Z + l.deflected;
+  wd = l.steady + l.RZ * Z;
+}
 
 Eigen::Matrix<double, 6, 1> ArtificialGravitySystem::sigmaOf(const Matrix3d& S) {
   Vector6d s;
@@ -78,6 +181,10 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     if (!x.interface || !x.interfaceGrid)
       throw CoupledSystemError(who + ": its complex modes have no interface coefficients (a "
                                      "cantilever's, from flexdyn modes --interface GRID)");
+    const synth::ComplexInterface& ci = *x.interface;
+    if (ci.steadyForce.size() != static_cast<Index>(c.dofs.size()))
+      throw CoupledSystemError(who + ": its complex modes lack the steady force and deflection "
+                                     "(a database from an older flexdyn modes): recompute them");
     const Vector3d spin = in.Csj * (x.spinRate * x.spinAxis);
     if ((spin - omegaN_).norm() > 1e-9 * std::max(omegaN_.norm(), 1e-300))
       throw CoupledSystemError(who + ": its complex modes are at the spin " + text(spin) +
@@ -103,46 +210,35 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
       }
     if (!found) throw CoupledSystemError(who + ": interface grid is not among its nodes");
 
+    Fields f;
     const Eigen::MatrixXd D = synth::rigidBodyVectors(c.dofs, c.nodes, xi);
-    const Eigen::MatrixXd Ds = sigmaFields(c, xi);
-    const Eigen::MatrixXd MD = c.mass * D, MDs = c.mass * Ds;
-    Eigen::MatrixXcd X(c.dofs.size(), p.N);
+    f.MD = c.mass * D;
+    f.MDs = c.mass * sigmaFields(c, xi);
+    f.X.resize(static_cast<Index>(c.dofs.size()), p.N);
     p.w.resize(p.N);
     p.g.resize(p.N);
-    Eigen::Matrix<std::complex<double>, 6, Eigen::Dynamic> gyro(6, p.N), soft(6, p.N), reac(6, p.N);
+    Eigen::Matrix<std::complex<double>, 6, Eigen::Dynamic> reac(6, p.N);
     for (Index k = 0; k < p.N; ++k) {
       const Index m = keep[static_cast<std::size_t>(k)];
       if (m < 0 || m >= x.frequencyHz.size())
         throw CoupledSystemError(who + ": pair " + std::to_string(m + 1) + " does not exist");
-      X.col(k) = x.shapes.col(m);
+      f.X.col(k) = x.shapes.col(m);
       p.w[k] = x.eigenvalues(m, 1);
       p.g[k] = x.damping[m];
-      gyro.col(k) = x.interface->gyroscopic.col(m);
-      soft.col(k) = x.interface->softening.col(m);
-      reac.col(k) = x.interface->reaction.col(m);
+      reac.col(k) = ci.reaction.col(m);
     }
-    p.GammaD = X.adjoint() * MD; // N x 6
-    p.GammaS = X.adjoint() * MDs;
-    p.Mrr = D.transpose() * MD;
-    p.Psig = D.transpose() * MDs;
-    const Eigen::MatrixXcd wG = p.w.asDiagonal() * p.GammaD;
-    p.Lambda = 2 * (p.GammaD.adjoint() * wG).real();
-    p.Lsig = 2 * (wG.adjoint() * p.GammaS).real();
-    // Modal acceleration load per [Z1; Z2]: -sum 2 Re((-w^2 mu + i w gamma + kappa) Y) with the
-    // damping's -g w^2 mu Z2 (from Y' = i w Y + i g w Z2 - i c), mu = D^T M x = conj(Gamma)^T.
-    p.WZ.resize(6, 2 * p.N);
-    p.RZ.resize(6, 2 * p.N);
-    for (Index k = 0; k < p.N; ++k) {
-      const Eigen::Matrix<std::complex<double>, 6, 1> mu = p.GammaD.row(k).adjoint();
-      const std::complex<double> iw(0, p.w[k]);
-      const Eigen::Matrix<std::complex<double>, 6, 1> psi =
-          -p.w[k] * p.w[k] * mu + iw * gyro.col(k) + soft.col(k);
-      p.WZ.col(k) = -2 * psi.real();
-      p.WZ.col(p.N + k) = -2 * psi.imag() + 2 * p.g[k] * p.w[k] * p.w[k] * mu.real();
-      p.RZ.col(k) = 2 * reac.col(k).real();
-      p.RZ.col(p.N + k) = 2 * reac.col(k).imag();
-    }
-    p.steady = x.interface->steadyLoad;
+    f.MX = times(c.mass, f.X);
+    f.GX = times(ci.coriolisMatrix, f.X);
+    f.KX = times(ci.softeningMatrix, f.X);
+    p.GammaD = f.X.adjoint() * f.MD; // N x 6
+    p.GammaS = f.X.adjoint() * f.MDs;
+    p.iface.Mrr = D.transpose() * f.MD;
+    p.iface.Psig = D.transpose() * f.MDs;
+    modalTerms(p, p.GammaD.adjoint(), D.transpose() * f.GX, D.transpose() * f.KX,
+               arms(c, f.X, ci.steadyForce, nullptr), false, reac,
+               p.iface); // mu = D^T M x = Gamma^H
+    p.iface.steady = D.transpose() * ci.steadyForce;
+    sectionLoads(p, in, who, f);
     Matrix6d R = Matrix6d::Zero(), H = Matrix6d::Identity();
     R.topLeftCorner<3, 3>() = p.Csj;
     R.bottomRightCorner<3, 3>() = p.Csj;
@@ -158,6 +254,7 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     const double m = c.rigid.mass;
     mass += m;
     moment += m * (p.h + p.Csj * (c.rigid.cg - xi));
+
     p.size = 0;
     for (Index j = 0; j < c.nodes.xyz.rows(); ++j)
       p.size = std::max(p.size, (c.nodes.xyz.row(j).transpose() - xi).norm());
@@ -181,8 +278,12 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     Vector6d alphaP = Vector6d::Zero();
     alphaP.head<3>() = p.Csj.transpose() * omegaN_.cross(omegaN_.cross(p.h - p.spinPoint));
     const Matrix3d Bs = skew(p.bS);
-    p.deflected = p.steady - (-p.Mrr * alphaP - p.Psig * sigmaOf(Bs * Bs));
-    if (rate > 0) cSys_ += p.Csj * p.deflected.head<3>() / (rate * rate * mass);
+    auto deflect = [&](Loads& l) {
+      l.deflected = l.steady - (-l.Mrr * alphaP - l.Psig * sigmaOf(Bs * Bs));
+    };
+    deflect(p.iface);
+    for (Loads& l : p.sections) deflect(l);
+    if (rate > 0) cSys_ += p.Csj * p.iface.deflected.head<3>() / (rate * rate * mass);
   }
   for (Part& p : parts_) {
     if (rate > 0) {
@@ -197,7 +298,7 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
     }
     p.alphaS.setZero();
     p.alphaS.head<3>() = p.Csj.transpose() * omegaN_.cross(omegaN_.cross(p.h - cSys_));
-    Meff_ += p.E.transpose() * (p.Mrr - p.Lambda) * p.E;
+    Meff_ += p.E.transpose() * (p.iface.Mrr - p.iface.Lambda) * p.E;
   }
   meffLdlt_.compute(Meff_);
   const double scale = Meff_.diagonal().cwiseAbs().maxCoeff();
@@ -269,11 +370,12 @@ EvaluationStatus ArtificialGravitySystem::evaluate(double t, const double* y) {
     p.e.head<3>() = p.Csj.transpose() * omega_.cross(omega_.cross(p.h));
     const Eigen::Map<const Eigen::VectorXd> Z(y + p.z, 2 * p.N);
     // W = -(M_rr - Lambda) alpha - Lambda alpha_s - P_sigma sigma_tot + L_sigma sigma + W_Z Z.
-    p.w0.noalias() = -(p.Mrr - p.Lambda) * p.e;
-    p.w0.noalias() -= p.Lambda * p.alphaS + p.Psig * p.sigmaTot;
-    p.w0.noalias() += p.Lsig * p.sigma;
-    p.w0.noalias() += p.WZ * Z;
-    p.w0 += p.deflected;
+    const Loads& l = p.iface;
+    p.w0.noalias() = -(l.Mrr - l.Lambda) * p.e;
+    p.w0.noalias() -= l.Lambda * p.alphaS + l.Psig * p.sigmaTot;
+    p.w0.noalias() += l.Lsig * p.sigma;
+    p.w0.noalias() += l.WZ * Z;
+    p.w0 += l.deflected;
     rhs_.noalias() += p.E.transpose() * p.w0;
   }
   ud_ = meffLdlt_.solve(rhs_);
@@ -343,13 +445,19 @@ EvaluationStatus ArtificialGravitySystem::snapshot(double t, const Eigen::Vector
   out.acceleration.tail<3>() = ud_.tail<3>();
   out.modalAcceleration.clear();
   out.modalDisplacement.clear();
-  for (const Part& p : parts_) {
-    const Eigen::Map<const Eigen::VectorXd> Z(y.data() + p.z, 2 * p.N);
-    const Vector6d wa = -p.Mrr * p.alpha - p.Psig * p.sigmaTot + p.Lambda * (p.alpha - p.alphaS) +
-                        p.Lsig * p.sigma + p.WZ * Z + p.deflected;
-    const Vector6d wd = p.steady + p.RZ * Z;
+  out.sections.assign(parts_.size(), {});
+  out.sectionsModalDisplacement.assign(parts_.size(), {});
+  Vector6d wa, wd;
+  for (std::size_t j = 0; j < parts_.size(); ++j) {
+    const Part& p = parts_[j];
+    loadsAt(p, p.iface, y.data() + p.z, wa, wd);
     out.modalAcceleration.push_back({p.Csj * wa.head<3>(), p.Csj * wa.tail<3>()});
     out.modalDisplacement.push_back({p.Csj * wd.head<3>(), p.Csj * wd.tail<3>()});
+    for (const Loads& l : p.sections) { // appendage axes, about the cut
+      loadsAt(p, l, y.data() + p.z, wa, wd);
+      out.sections[j].push_back({wa.head<3>(), wa.tail<3>()});
+      out.sectionsModalDisplacement[j].push_back({wd.head<3>(), wd.tail<3>()});
+    }
   }
   out.damperTorque.setZero();
   if (damper_) {

@@ -24,6 +24,10 @@
 // The modal displacement load is the clamp reaction, steady + sum 2 Re(R_k Y_k). The level of
 // approximation is the report's: rigid motion exact, elastic coordinates linear about the steady
 // spin (products of the spin's perturbation with the elastic motion dropped).
+// Section loads: the same two sums over the points outboard of a cut (their rows S of M, G, K_c
+// and of the steady force), about the cut grid; by modal displacement the elastic load through
+// the cut, S (K + K_G) x_k = -S (s_k^2 M + s_k G + K_c) x_k from the pair's own equation (force
+// summation, exact for the pair; docs/theory.md "Spinning station").
 // derivatives() allocates nothing.
 
 #include "solve/CoupledSystem.hpp"
@@ -53,6 +57,7 @@ struct SpinningAppendage {
   Eigen::Vector3d attach = Eigen::Vector3d::Zero();
   Eigen::Matrix3d Csj = Eigen::Matrix3d::Identity();
   std::vector<Eigen::Index> pairs;
+  std::vector<SectionCut> cuts; // section loads (the modes need G, K_c and the steady force)
 };
 
 /// Wobble damper (report eq. 28-29, Figure 10): a single-gimbal control moment gyro on the
@@ -79,6 +84,9 @@ struct WobbleDamper {
 struct SpinningSnapshot {
   Eigen::Matrix<double, 6, 1> acceleration; // [v_o' (N); omega' (S)]
   std::vector<Wrench> modalAcceleration, modalDisplacement;
+  // Per appendage and cut: the load of the outboard part on the inboard part, appendage axes,
+  // about the cut grid.
+  std::vector<std::vector<Wrench>> sections, sectionsModalDisplacement;
   std::vector<Wrench> forces;
   Eigen::Vector3d damperTorque = Eigen::Vector3d::Zero(); // on the station, S axes
 };
@@ -87,7 +95,8 @@ class ArtificialGravitySystem {
 public:
   /// Throws CoupledSystemError naming the appendage when its modes were computed at another
   /// spin (rate, axis, or an axis that does not pass through the system's centre of mass), have
-  /// no interface coefficients, or the coupled mass matrix is singular.
+  /// no interface coefficients, or the coupled mass matrix is singular; naming the cut when a
+  /// cut's grids are not in the component or its modes lack the matrices for section loads.
   ArtificialGravitySystem(SpinningStation station, std::vector<SpinningAppendage> appendages,
                           std::vector<StationForce> forces,
                           std::optional<WobbleDamper> damper = std::nullopt);
@@ -98,6 +107,7 @@ public:
   Eigen::Index pairCount(std::size_t j) const { return parts_.at(j).N; }
   /// Offset of appendage j's Z1 in the state (its Z2 follow the N Z1).
   Eigen::Index modalOffset(std::size_t j) const { return parts_.at(j).z; }
+  const std::vector<SectionCut>& cuts(std::size_t j) const { return parts_.at(j).cuts; }
   /// Steady spin about the system's centre of mass, which is at the origin of N at rest: identity
   /// attitude, omega = omega_n, Z = 0.
   Eigen::VectorXd steadyState() const;
@@ -113,22 +123,32 @@ public:
 private:
   using Vector6d = Eigen::Matrix<double, 6, 1>;
   using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  /// The load of a set of the appendage's points (all: on the station; those outboard of a cut:
+  /// on the inboard part) about a point, A axes, with A = (S D_p)^T the points' rigid-body
+  /// vectors about that point:
+  ///   modal acceleration  -Mrr alpha - Psig sigma_tot + Lambda da + Lsig sigma + WZ Z + deflected
+  ///   modal displacement  steady + RZ Z
+  struct Loads {
+    Matrix6d Mrr, Lambda, Psig, Lsig; // A M D, 2 Re(mu w Gamma), A M D_Sigma, 2 Re(mu w G_Sigma)
+    Eigen::Matrix<double, 6, Eigen::Dynamic> WZ, RZ; // per [Z1; Z2]: modal acc., modal disp.
+    Vector6d steady;    // the steady load (the centrifugal load at the deflected positions)
+    Vector6d deflected; // its part from the steady deflection (not in the Z)
+  };
   struct Part {
     std::string name;
     Eigen::Index N = 0, z = 0; // pairs, offset of Z1 in y
     Eigen::Matrix3d Csj;
     Eigen::Vector3d h;
-    Matrix6d E;                       // alpha = E u' + e(omega)
-    Matrix6d Mrr, Lambda, Psig, Lsig; // D^T M D, 2 Re(G^H w G), D^T M D_Sigma, 2 Re(G^H w G_Sigma)
-    Vector6d alphaS;                  // steady interface acceleration (A axes)
-    Eigen::Vector3d bS;               // steady spin, A axes
-    Eigen::VectorXd w, g;             // frequencies (rad per time unit), damping
-    Eigen::MatrixXcd GammaD, GammaS;  // N x 6: x^H M D, x^H M D_Sigma
-    Eigen::Matrix<double, 6, Eigen::Dynamic> WZ, RZ; // loads per [Z1; Z2]: modal acc., reaction
-    Vector6d steady;                                 // steady clamp reaction (A axes)
-    Vector6d deflected;        // its part from the steady deflection (not in the Z)
-    Eigen::Vector3d spinPoint; // a point of its modes' spin axis, S axes
-    double size = 0;           // largest distance of its grids from the interface
+    Matrix6d E;                   // alpha = E u' + e(omega)
+    Loads iface;                  // on the station, about the interface point
+    std::vector<SectionCut> cuts; // and through each cut, about its grid
+    std::vector<Loads> sections;
+    Vector6d alphaS;                 // steady interface acceleration (A axes)
+    Eigen::Vector3d bS;              // steady spin, A axes
+    Eigen::VectorXd w, g;            // frequencies (rad per time unit), damping
+    Eigen::MatrixXcd GammaD, GammaS; // N x 6: x^H M D, x^H M D_Sigma
+    Eigen::Vector3d spinPoint;       // a point of its modes' spin axis, S axes
+    double size = 0;                 // largest distance of its grids from the interface
     // Work storage.
     Vector6d alpha, da, e, w0, sigma, sigmaTot;
     Eigen::VectorXd cRe, cIm;
@@ -137,6 +157,24 @@ private:
   /// Rigid accelerations and every part's alpha (work storage) at (t, y).
   EvaluationStatus evaluate(double t, const double* y);
   static Eigen::Matrix<double, 6, 1> sigmaOf(const Eigen::Matrix3d& S);
+  /// Lambda, L_sigma, WZ and RZ of a part's Loads from mu = A M x, A G x and A K_c x (6 x N),
+  /// the moment of the steady force about each pair's displacements `arm` (3 x N) and the modal
+  /// displacement per pair `reaction` (empty: force summation, -psi_k, with the arm if
+  /// `armInReaction`).
+  static void modalTerms(const Part& p, const Eigen::MatrixXcd& mu, const Eigen::MatrixXcd& gyro,
+                         const Eigen::MatrixXcd& soft, const Eigen::MatrixXcd& arm,
+                         bool armInReaction, const Eigen::MatrixXcd& reaction, Loads& l);
+  /// A part's fields over the component's DOFs: its pairs X and M X, G X, K_c X, and M D,
+  /// M D_Sigma about the interface.
+  struct Fields {
+    Eigen::MatrixXcd X, MX, GX, KX;
+    Eigen::MatrixXd MD, MDs;
+  };
+  /// Every cut's Loads of part p.
+  static void sectionLoads(Part& p, const SpinningAppendage& in, const std::string& who,
+                           const Fields& f);
+  /// The Wrench pair (modal acceleration, modal displacement) of `l` at the part's state.
+  static void loadsAt(const Part& p, const Loads& l, const double* Z, Vector6d& wa, Vector6d& wd);
 
   std::string stationName_;
   Eigen::Index n_ = 13;

@@ -217,21 +217,9 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
       for (int ax = 0; ax < 3; ++ax)
         p.gyro.push_back(Psi.transpose() * (c.mass * EP[static_cast<std::size_t>(ax)]));
       const Eigen::MatrixXd D = synth::rigidBodyVectors(c.dofs, c.nodes, iface);
-      const Eigen::MatrixXd MD = c.mass * D;
-      for (int ax = 0; ax < 3; ++ax)
-        p.crossMomentum[static_cast<std::size_t>(ax)] =
-            MD.transpose() * EP[static_cast<std::size_t>(ax)];
-      p.armMomentum = Eigen::MatrixXd::Zero(3, 6 * p.n);
-      for (std::size_t i = 0; i < c.dofs.size(); ++i) { // translations of each grid, T1 first
-        if (c.dofs[i].component != 1 || i + 2 >= c.dofs.size() ||
-            c.dofs[i + 2].grid != c.dofs[i].grid || c.dofs[i + 2].component != 3)
-          continue;
-        const Eigen::Index r = static_cast<Eigen::Index>(i);
-        for (Eigen::Index k = 0; k < p.n; ++k)
-          for (int col = 0; col < 6; ++col)
-            p.armMomentum.col(6 * k + col) += Eigen::Vector3d(Psi.block<3, 1>(r, k))
-                                                  .cross(Eigen::Vector3d(MD.block<3, 1>(r, col)));
-      }
+      p.momentum = firstOrderMomentum(c, c.mass, Psi, EP, D);
+      for (const SectionCut& cut : in.cuts)
+        p.cutMomentum.push_back(firstOrderMomentum(c, partMass(c, cut.outboard), Psi, EP, D));
       for (int ax = 0; ax < 3; ++ax)
         for (int bx = 0; bx < 3; ++bx) // sum m Psi^T e~_a e~_b Psi = -(e~_a Psi)^T M (e~_b Psi)
           p.centrifugal.push_back(-EP[static_cast<std::size_t>(ax)].transpose() *
@@ -746,8 +734,32 @@ EvaluationStatus CoupledSystem::derivatives(double t, const double* y, double* y
   return EvaluationStatus::Ok;
 }
 
+CoupledSystem::FirstOrderMomentum
+CoupledSystem::firstOrderMomentum(const synth::ComponentModes& c,
+                                  const Eigen::SparseMatrix<double>& Mp, const Eigen::MatrixXd& Psi,
+                                  const std::array<Eigen::MatrixXd, 3>& EP,
+                                  const Eigen::MatrixXd& D) {
+  FirstOrderMomentum m;
+  for (int ax = 0; ax < 3; ++ax) // D^T M_p e~_a Psi
+    m.cross[static_cast<std::size_t>(ax)] = D.transpose() * (Mp * EP[static_cast<std::size_t>(ax)]);
+  const Eigen::MatrixXd MD = Mp * D;
+  const Eigen::Index n = Psi.cols();
+  m.arm = Eigen::MatrixXd::Zero(3, 6 * n);
+  for (std::size_t i = 0; i < c.dofs.size(); ++i) { // translations of each grid, T1 first
+    if (c.dofs[i].component != 1 || i + 2 >= c.dofs.size() ||
+        c.dofs[i + 2].grid != c.dofs[i].grid || c.dofs[i + 2].component != 3)
+      continue;
+    const auto r = static_cast<Eigen::Index>(i);
+    for (Eigen::Index k = 0; k < n; ++k)
+      for (int col = 0; col < 6; ++col)
+        m.arm.col(6 * k + col) +=
+            Eigen::Vector3d(Psi.block<3, 1>(r, k)).cross(Eigen::Vector3d(MD.block<3, 1>(r, col)));
+  }
+  return m;
+}
+
 Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv,
-                                        const double* y) const {
+                                        const FirstOrderMomentum* m, const double* y) const {
   // Figure 5: -(d/dt p + b x p) and -(d/dt tau + b x tau + a x f), p = Mz z, z' = Z u' + Z' u.
   const Matrix6d Mrr = inv.Mz.topLeftCorner<6, 6>();
   const auto Lt = inv.Mz.topRightCorner(6, p.n); // L^T; rows only for a part (partInvariants)
@@ -762,19 +774,19 @@ Wrench CoupledSystem::modalAcceleration(const Part& p, const BodyInvariants& inv
     E.noalias() += Lt * udS_.segment(p.mU, p.n);
   }
   const Eigen::Vector3d a = p.z.head<3>(), b = p.z.tail<3>();
-  if (motionDependent_ && p.n > 0 && &inv == &p.inv) {
+  if (motionDependent_ && p.n > 0 && m) {
     // Terms of first order in xi, consistent with [G] and [B] (docs/theory.md): the momentum of
     // b x w and the moment arm w of the rigid velocity, Delta = sum_a b_a X_a xi + [0; H(xi, z)],
     // and its rate d/dt Delta (body axes) from z' = zd and xi'.
     const Eigen::Map<const Eigen::VectorXd> xi(y + p.mU + 1, p.n), xid(y + nq_ + p.mU, p.n);
     Vector6d dp = Vector6d::Zero(), ddp = Vector6d::Zero();
     for (int ax = 0; ax < 3; ++ax) {
-      const Eigen::MatrixXd& X = p.crossMomentum[static_cast<std::size_t>(ax)];
+      const Eigen::MatrixXd& X = m->cross[static_cast<std::size_t>(ax)];
       dp.noalias() += b[ax] * (X * xi);
       ddp.noalias() += zd[3 + ax] * (X * xi) + b[ax] * (X * xid);
     }
     for (Eigen::Index k = 0; k < p.n; ++k) {
-      const auto Hk = p.armMomentum.middleCols(6 * k, 6);
+      const auto Hk = m->arm.middleCols(6 * k, 6);
       dp.tail<3>().noalias() += xi[k] * (Hk * p.z);
       ddp.tail<3>().noalias() += xid[k] * (Hk * p.z) + xi[k] * (Hk * zd);
     }
@@ -803,7 +815,7 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
   out.sectionsModalDisplacement.clear();
   out.hingeTorques.clear();
   for (const Part& p : parts_) {
-    const Wrench wA = modalAcceleration(p, p.inv, y.data());
+    const Wrench wA = modalAcceleration(p, p.inv, &p.momentum, y.data());
     out.modalAcceleration.push_back({p.A * wA.force, p.A * wA.moment});
 
     // Modal displacement: [F; T] = sum_k L_k (w_k^2 xi_k + g_k w_k xi_k'), appendage axes.
@@ -848,7 +860,8 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
     // mode at the cut, w_k^2 L_k^cut per unit xi_k (zero for the rigid motion).
     std::vector<Wrench> cuts, cutsMd;
     for (std::size_t k = 0; k < p.cutInv.size(); ++k) {
-      Wrench w = modalAcceleration(p, p.cutInv[k], y.data());
+      const FirstOrderMomentum* m = k < p.cutMomentum.size() ? &p.cutMomentum[k] : nullptr;
+      Wrench w = modalAcceleration(p, p.cutInv[k], m, y.data());
       w.moment -= p.cutPoint[k].cross(w.force);
       cuts.push_back(w);
       const Vector6d ec = p.cutInv[k].Mz.topRightCorner(6, p.n) * c;

@@ -115,6 +115,7 @@ struct Snapshot {
   std::vector<std::vector<Wrench>> sectionsModalDisplacement; // the same by modal displacement
   std::vector<Wrench> forces;                                 // each StationForce at t, S axes
   std::vector<Eigen::VectorXd> hingeTorques;                  // per appendage
+  Eigen::Vector3d controlTorque = Eigen::Vector3d::Zero();    // control systems' on the station, S
 };
 
 class CoupledSystem {
@@ -190,6 +191,14 @@ public:
   static Eigen::Matrix3d attitude(const double* y);
 
 private:
+  /// A load's terms of first order in xi (motion-dependent terms) for a set of points (the
+  /// appendage, or a cut's outboard points; M_p their rows of M): D^T M_p e~_a Psi (6 x n,
+  /// a = x, y, z: momentum of b x w) and h_kc = sum_g Psi_k,g x (M_p D_c)_g (3 x 6n: the moment
+  /// arm w of the rigid velocity's momentum).
+  struct FirstOrderMomentum {
+    std::array<Eigen::MatrixXd, 3> cross;
+    Eigen::MatrixXd arm;
+  };
   struct Part {
     std::string name;
     std::vector<std::int64_t> modes;
@@ -208,11 +217,8 @@ private:
     std::vector<ForceHistory> torque; // per hinge axis
     // [G], [B] invariants: sum m Psi^T e~_a Psi (3), sum m Psi^T e~_a e~_b Psi (9), n x n.
     std::vector<Eigen::MatrixXd> gyro, centrifugal;
-    // The interface load's terms of first order in xi (motion-dependent terms): D^T M e~_a Psi
-    // (6 x n, a = x, y, z: momentum of b x w) and h_kc = sum_g Psi_k,g x (M D_c)_g (3 x 6n:
-    // the moment arm w of the rigid velocity's momentum).
-    std::array<Eigen::MatrixXd, 3> crossMomentum;
-    Eigen::MatrixXd armMomentum;
+    FirstOrderMomentum momentum;                 // of the whole appendage
+    std::vector<FirstOrderMomentum> cutMomentum; // of each cut's outboard points
     // Inertial load of the undeformed positions per b_j b_k (n x 6, loads 6..11 of
     // synth::GeometricStiffness) and the 12 geometric-stiffness invariants (spinStiffening).
     Eigen::MatrixXd fc;
@@ -270,7 +276,16 @@ private:
   /// from the accelerations udS_ of the first solve (y: the state).
   void addAccelerationStiffening(const double* y);
   /// Inertial wrench -[F; T] (appendage axes, about the interface) of the points in `inv`.
-  Wrench modalAcceleration(const Part& p, const BodyInvariants& inv, const double* y) const;
+  /// With the motion-dependent terms on, `m` gives their first-order terms for those points.
+  Wrench modalAcceleration(const Part& p, const BodyInvariants& inv, const FirstOrderMomentum* m,
+                           const double* y) const;
+  /// The FirstOrderMomentum of the points whose rows of M are Mp (shapes Psi, e~_a Psi in EP, D
+  /// the rigid-body vectors about the interface).
+  static FirstOrderMomentum firstOrderMomentum(const synth::ComponentModes& c,
+                                               const Eigen::SparseMatrix<double>& Mp,
+                                               const Eigen::MatrixXd& Psi,
+                                               const std::array<Eigen::MatrixXd, 3>& EP,
+                                               const Eigen::MatrixXd& D);
   /// ForceHistory::jumps or ForceHistory::breakpoints.
   using HistoryTimes = std::vector<double> (ForceHistory::*)() const;
   /// The union of `of` over the forces' and hinge torques' histories, sorted, without repeats.

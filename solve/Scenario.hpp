@@ -88,11 +88,20 @@ struct SimulationSpec {
 /// [spin]: the artificial-G case (solve/ArtificialGravitySystem.hpp): a rigid station spinning
 /// steadily at rate about axis (S axes, through the system's centre of mass) with its appendages
 /// fixed, each described by its complex modes at that spin.
+/// [spin.wobble_damper]: the single-gimbal CMG of eq. 28-29 (solve::WobbleDamper).
+struct WobbleDamperSpec {
+  double momentum = 0, gimbalInertia = 0, spring = 0, damping = 0;
+  Eigen::Vector3d momentumDirection = Eigen::Vector3d::UnitX(); // S axes, at gimbal angle 0
+  double initialAngle = 0;                                      // rad
+  SourcePosition at;
+};
+
 struct SpinSpec {
   bool present = false;
   double rate = 0;                                                   // rad per time unit, > 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                   // unit, S axes
   Eigen::Vector3d initialRatePerturbation = Eigen::Vector3d::Zero(); // added to omega, S axes
+  std::optional<WobbleDamperSpec> wobbleDamper;
   SourcePosition at, rateAt, axisAt;
   Eigen::Vector3d omega() const { return rate * axis; }
 };

@@ -93,8 +93,9 @@ public:
     out.modalAcceleration = work_.modalAcceleration;
     out.modalDisplacement = work_.modalDisplacement;
     out.forces = work_.forces;
-    out.sections.assign(s_.appendageCount(), {});
-    out.sectionsModalDisplacement.assign(s_.appendageCount(), {});
+    out.controlTorque = work_.damperTorque;
+    out.sections = work_.sections;
+    out.sectionsModalDisplacement = work_.sectionsModalDisplacement;
     out.hingeTorques.assign(s_.appendageCount(), Eigen::VectorXd());
     return st;
   }

@@ -78,6 +78,24 @@ struct SeriesBuilder {
         [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].moment[c]; });
   }
 
+  /// Appendage j's section loads by both methods (appendage axes, about each cut).
+  void sections(const synth::Units& u, const std::string& name, std::size_t j,
+                const std::vector<SectionCut>& cuts) {
+    const std::string F = u.force, Mo = u.force + "*" + u.length;
+    const std::vector<std::string> xyz{"x", "y", "z"};
+    for (std::size_t c = 0; c < cuts.size(); ++c) {
+      const std::string cb = "/loads/" + name + "/sections/" + cuts[c].name;
+      add(cb + "/force", xyz, F,
+          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].force[i]; });
+      add(cb + "/moment", xyz, Mo,
+          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].moment[i]; });
+      add(cb + "/modal_displacement/force", xyz, F,
+          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].force[i]; });
+      add(cb + "/modal_displacement/moment", xyz, Mo,
+          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
+    }
+  }
+
   /// The applied forces at t, S axes.
   void forces(const synth::Units& u, std::size_t n) {
     const std::vector<std::string> xyz{"x", "y", "z"};
@@ -116,6 +134,15 @@ std::vector<SeriesTable> spinningSeries(const SimulationSetup& setup, const Simu
             [&b, off, n](auto k, auto c) { return b.y(k)[off + n + c]; });
     }
     b.interaction(u, name, j);
+    b.sections(u, name, j, sys.cuts(j));
+  }
+  if (const Eigen::Index d = sys.damperOffset(); d >= 0) { // eq. 28-29
+    const std::string w = "/control/wobble_damper/";
+    b.add(w + "gimbal_angle", {"angle"}, "rad", [&b, d](auto k, auto) { return b.y(k)[d]; });
+    b.add(w + "gimbal_rate", {"rate"}, "rad/" + u.time,
+          [&b, d](auto k, auto) { return b.y(k)[d + 1]; });
+    b.add(w + "torque", {"x", "y", "z"}, u.force + "*" + u.length,
+          [&b](auto k, auto c) { return b.snap(k).controlTorque[c]; });
   }
   b.forces(u, setup.forceLabels.size());
   return b.finish();
@@ -164,18 +191,7 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
     }
     modal(name, sys.modeOffset(j), sys.modeCount(j));
     b.interaction(u, name, j);
-    const std::string base = "/loads/" + name;
-    for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {
-      const std::string cb = base + "/sections/" + sys.cuts(j)[c].name;
-      add(cb + "/force", xyz, F,
-          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].force[i]; });
-      add(cb + "/moment", xyz, Mo,
-          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].moment[i]; });
-      add(cb + "/modal_displacement/force", xyz, F,
-          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].force[i]; });
-      add(cb + "/modal_displacement/moment", xyz, Mo,
-          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
-    }
+    b.sections(u, name, j, sys.cuts(j));
   }
   b.forces(u, sys.forceCount());
   for (const InternalLoadModel& m : setup.internalLoads) {

@@ -14,6 +14,24 @@ bool hasGrid(const synth::ComponentModes& c, std::int64_t g) {
   return false;
 }
 
+/// The appendage's section cuts, their grids checked against its component.
+std::vector<SectionCut> sectionCuts(const AppendageSpec& a, const synth::ComponentModes& m) {
+  std::vector<SectionCut> cuts;
+  for (std::size_t c = 0; c < a.solver.cuts.size(); ++c) {
+    const CutSpec& cut = a.solver.cuts[c];
+    const std::string key = a.ref.section + ".cut[" + std::to_string(c + 1) + "]";
+    if (!hasGrid(m, cut.grid))
+      throw ScenarioError(cut.gridAt, key + ".grid",
+                          "grid " + std::to_string(cut.grid) + " is not in appendage " + a.name);
+    for (std::int64_t g : cut.outboard)
+      if (!hasGrid(m, g))
+        throw ScenarioError(cut.outboardAt, key + ".outboard",
+                            "grid " + std::to_string(g) + " is not in appendage " + a.name);
+    cuts.push_back({cut.name, cut.grid, cut.outboard});
+  }
+  return cuts;
+}
+
 /// One g for every mode, or one per mode.
 std::optional<Eigen::VectorXd> dampingOf(const std::vector<double>& g, Eigen::Index n,
                                          const SourcePosition& at, const std::string& key) {
@@ -171,9 +189,6 @@ SimulationSetup buildSpinning(const Scenario& s) {
     if (!a.hingeAxes.empty())
       throw ScenarioError(a.hingeAxesAt, key + ".hinge_axes",
                           "a spinning station's appendages are fixed (hinges locked)");
-    if (!a.solver.cuts.empty())
-      throw ScenarioError(a.solver.cuts.front().at, key + ".cut[1]",
-                          "section loads of a spinning appendage are not available yet");
     if (a.attachGrid)
       throw ScenarioError(a.attachAt, key + ".attach_grid",
                           "the station is rigid and has no grids: give attach_point");
@@ -204,9 +219,14 @@ SimulationSetup buildSpinning(const Scenario& s) {
                               " in station axes (its spin axis after its orientation), not "
                               "about [spin] axis: recompute its modes with that --spin-axis or "
                               "change its orientation");
+    if (x.interface->steadyForce.size() == 0)
+      throw ScenarioError(a.ref.componentAt, key + ".component",
+                          who + ": its complex modes lack the steady force and deflection and "
+                                "G, K_c (written by an older flexdyn modes): recompute them");
     SpinningAppendage in;
     in.name = a.name;
     in.component = c;
+    in.cuts = sectionCuts(a, c);
     in.attach = a.attachPoint;
     in.Csj = a.orientation;
     const auto npairs = x.frequencyHz.size();
@@ -236,13 +256,19 @@ SimulationSetup buildSpinning(const Scenario& s) {
     appendages.push_back(std::move(in));
   }
 
+  std::optional<WobbleDamper> damper;
+  if (const auto& w = spin.wobbleDamper)
+    damper =
+        WobbleDamper{w->momentum, w->gimbalInertia, w->spring, w->damping, w->momentumDirection};
   try {
     out.spinning = std::make_unique<ArtificialGravitySystem>(
-        std::move(station), std::move(appendages), std::move(forces));
+        std::move(station), std::move(appendages), std::move(forces), damper);
   } catch (const CoupledSystemError& e) {
     // The class names the appendage: an axis that misses the system's centre of mass is the
     // attach point's (or the station's cg), a singular mass the station's.
     const std::string m = e.what();
+    if (m.rfind("wobble damper:", 0) == 0)
+      throw ScenarioError(spin.wobbleDamper->at, "spin.wobble_damper", m);
     for (const AppendageSpec& a : s.appendages)
       if (m.rfind("appendage " + a.name + ":", 0) == 0 ||
           m.rfind("appendage " + a.name + " ", 0) == 0)
@@ -263,6 +289,7 @@ SimulationSetup buildSpinning(const Scenario& s) {
   y.head<3>() = ic.position - C0 * c;
   y.segment<3>(7) = ic.velocity - C0 * omega.cross(c);
   y.segment<3>(10) = omega;
+  if (spin.wobbleDamper) y[sys.damperOffset()] = spin.wobbleDamper->initialAngle;
   out.initialState = y;
   integrationOptions(s, out);
   return out;
@@ -295,18 +322,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
     AppendageInput in{m, a.hingeAxes, std::nullopt, {}};
     in.damping = dampingOf(a.solver.damping, static_cast<Eigen::Index>(m.modes.size()),
                            a.solver.dampingAt, a.ref.section + ".damping");
-    for (std::size_t c = 0; c < a.solver.cuts.size(); ++c) {
-      const CutSpec& cut = a.solver.cuts[c];
-      const std::string key = a.ref.section + ".cut[" + std::to_string(c + 1) + "]";
-      if (!hasGrid(*m.component, cut.grid))
-        throw ScenarioError(cut.gridAt, key + ".grid",
-                            "grid " + std::to_string(cut.grid) + " is not in appendage " + a.name);
-      for (std::int64_t g : cut.outboard)
-        if (!hasGrid(*m.component, g))
-          throw ScenarioError(cut.outboardAt, key + ".outboard",
-                              "grid " + std::to_string(g) + " is not in appendage " + a.name);
-      in.cuts.push_back({cut.name, cut.grid, cut.outboard});
-    }
+    in.cuts = sectionCuts(a, *m.component);
     std::vector<ForceHistory> tq;
     for (const std::string& spec : a.solver.hingeTorque)
       tq.push_back(ForceHistory::parse(spec, s.file.parent_path()));

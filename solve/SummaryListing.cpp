@@ -60,6 +60,21 @@ template <class Name> void interactionRows(std::ostream& out, const Snapshot& s,
   }
 }
 
+/// Section loads of every appendage's cuts (a system with cuts(j) and appendageName(j)).
+template <class System> void sectionRows(std::ostream& out, const Snapshot& s, const System& sys) {
+  bool sections = false;
+  for (std::size_t j = 0; j < sys.appendageCount(); ++j)
+    for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {
+      if (!sections) out << " SECTION LOADS (APPENDAGE AXES, ABOUT THE CUT)\n";
+      sections = true;
+      const std::string n = sys.appendageName(j) + "/" + sys.cuts(j)[c].name;
+      out << row(n + " FORCE (MA)", s.sections[j][c].force)
+          << row(n + " TORQUE (MA)", s.sections[j][c].moment)
+          << row(n + " FORCE (MD)", s.sectionsModalDisplacement[j][c].force)
+          << row(n + " TORQUE (MD)", s.sectionsModalDisplacement[j][c].moment);
+    }
+}
+
 /// The artificial-G run: y = [R_o, q, v_o, omega, {Z1, Z2}...].
 void writeSpinningListing(std::ostream& out, const SimulationSetup& setup,
                           const SimulationResult& r, double interval) {
@@ -86,7 +101,14 @@ void writeSpinningListing(std::ostream& out, const SimulationSetup& setup,
         out << row(sys.appendageName(j) + fmt(" %4.0f", static_cast<double>(i + 1)), v);
       }
     }
+    if (const Eigen::Index d = sys.damperOffset(); d >= 0) {
+      Eigen::VectorXd v(2);
+      v << y[d] * deg, y[d + 1] * deg;
+      out << "\n WOBBLE DAMPER                     ANGLE (DEG)  RATE (DEG/" << u.time << ")\n"
+          << row("GIMBAL", v) << row("CONTROL SYSTEM TORQUE", s.controlTorque);
+    }
     interactionRows(out, s, [&](std::size_t j) { return sys.appendageName(j); });
+    sectionRows(out, s, sys);
   }
 }
 
@@ -132,17 +154,7 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const 
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       modes(sys.appendageName(j), sys.modeOffset(j), sys.modeCount(j));
     interactionRows(out, s, [&](std::size_t j) { return sys.appendageName(j); });
-    bool sections = false;
-    for (std::size_t j = 0; j < sys.appendageCount(); ++j)
-      for (std::size_t c = 0; c < sys.cuts(j).size(); ++c) {
-        if (!sections) out << " SECTION LOADS (APPENDAGE AXES, ABOUT THE CUT)\n";
-        sections = true;
-        const std::string n = sys.appendageName(j) + "/" + sys.cuts(j)[c].name;
-        out << row(n + " FORCE (MA)", s.sections[j][c].force)
-            << row(n + " TORQUE (MA)", s.sections[j][c].moment)
-            << row(n + " FORCE (MD)", s.sectionsModalDisplacement[j][c].force)
-            << row(n + " TORQUE (MD)", s.sectionsModalDisplacement[j][c].moment);
-      }
+    sectionRows(out, s, sys);
     bool drives = false;
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       if (sys.hingeCount(j) > 0) {

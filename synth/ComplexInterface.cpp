@@ -43,14 +43,21 @@ ComplexInterface complexInterface(const fem::Model& model, const fem::Structural
   const Eigen::MatrixXd D = rigidBodyVectors(dofs, nodes, grid->second.position);
 
   ComplexInterface out;
-  if (options.coriolis)
-    out.gyroscopic = project(D, basic(s.G), x.shapes);
-  else
+  const Index n = static_cast<Index>(dofs.size());
+  out.coriolisMatrix.resize(n, n);
+  out.softeningMatrix.resize(n, n);
+  if (options.coriolis) {
+    out.coriolisMatrix = basic(s.G);
+    out.gyroscopic = project(D, out.coriolisMatrix, x.shapes);
+  } else {
     out.gyroscopic.setZero(6, x.shapes.cols());
-  if (options.softening)
-    out.softening = project(D, basic(s.Kc), x.shapes);
-  else
+  }
+  if (options.softening) {
+    out.softeningMatrix = basic(s.Kc);
+    out.softening = project(D, out.softeningMatrix, x.shapes);
+  } else {
     out.softening.setZero(6, x.shapes.cols());
+  }
   // The clamp's rows of (K + K_G) x: the support holds -(that), the load on the station.
   SparseMatrix K = g.K + g.KG;
   if (options.stiffening && !system.axialForces.empty())
@@ -62,8 +69,13 @@ ComplexInterface complexInterface(const fem::Model& model, const fem::Structural
   // The steady pull: the centrifugal load at the deflected positions, f_c - K_c u_s (the
   // clamp's static reaction; K_G is internal).
   Eigen::VectorXd f = s.load;
-  if (system.staticDisplacement.size() == f.size()) f -= s.Kc * system.staticDisplacement;
-  out.steadyLoad = D.transpose() * (B * f);
+  out.steadyDisplacement = Eigen::VectorXd::Zero(n);
+  if (system.staticDisplacement.size() == f.size()) {
+    f -= s.Kc * system.staticDisplacement;
+    out.steadyDisplacement = B * system.staticDisplacement;
+  }
+  out.steadyForce = B * f;
+  out.steadyLoad = D.transpose() * out.steadyForce;
   return out;
 }
 

@@ -3,7 +3,8 @@
 // the artificial-G solver needs besides the shapes and the mass matrix: the Coriolis and
 // softening loads of each pair on the interface, D^T G x_k and D^T K_c x_k, the load each pair
 // puts on the support through the clamp, -(K + K_G) x_k at the interface grid (the modal
-// displacement method), and the steady pull D^T f_c.
+// displacement method), and the steady pull D^T f_c; with G, K_c and the steady force over every
+// DOF, for section loads.
 
 #include "fem/ConstrainedSystem.hpp"
 #include "synth/SpinningSystem.hpp"

@@ -77,10 +77,16 @@ struct Selection {
 /// vectors about the interface, `gyroscopic` = D^T G x_k, `softening` = D^T K_c x_k and
 /// `reaction` = -(K + K_G) x_k at the interface grid (the load the appendage puts on its support);
 /// `steadyLoad` = D^T (f_c - K_c u_s), the steady pull of the spinning appendage on its support
-/// (the centrifugal load at its steadily deflected positions u_s).
+/// (the centrifugal load at its steadily deflected positions u_s). For section loads anywhere in
+/// the appendage (solve), the matrices over the stored DOFs (basic axes): the Coriolis matrix G and
+/// the softening matrix K_c (empty where that effect is off), the steady force f_c - K_c u_s and
+/// the steady deflection u_s (zero without a static solve). A database written before these
+/// existed has them empty (steadyForce of size 0).
 struct ComplexInterface {
   Eigen::Matrix<std::complex<double>, 6, Eigen::Dynamic> gyroscopic, softening, reaction;
   Eigen::Matrix<double, 6, 1> steadyLoad = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::SparseMatrix<double> coriolisMatrix, softeningMatrix;
+  Eigen::VectorXd steadyForce, steadyDisplacement;
 };
 
 struct ComplexModes {

@@ -139,6 +139,33 @@ void readSolverSections(TableReader& top, Scenario& s) {
     p.axis = axis->normalized();
     p.initialRatePerturbation =
         t->optionalVector3("initial_rate_perturbation").value_or(Eigen::Vector3d::Zero());
+    if (auto d = t->optionalTable("wobble_damper")) {
+      WobbleDamperSpec w;
+      w.at = d->at();
+      w.momentum = d->number("momentum");
+      if (!(w.momentum > 0) || !std::isfinite(w.momentum))
+        d->fail("momentum", "must be > 0 (the wheel's angular momentum, mass*length^2/time)");
+      w.gimbalInertia = d->number("gimbal_inertia");
+      if (!(w.gimbalInertia > 0) || !std::isfinite(w.gimbalInertia))
+        d->fail("gimbal_inertia", "must be > 0 (about the gimbal axis, mass*length^2)");
+      w.spring = d->optionalNumber("spring").value_or(0.0);
+      if (!(w.spring >= 0) || !std::isfinite(w.spring)) d->fail("spring", "must be >= 0");
+      w.damping = d->optionalNumber("damping").value_or(0.0);
+      if (!(w.damping >= 0) || !std::isfinite(w.damping)) d->fail("damping", "must be >= 0");
+      const auto dir = d->optionalVector3("momentum_direction");
+      if (!dir)
+        d->fail("momentum_direction", "missing (the wheel momentum at gimbal angle 0, "
+                                      "[x, y, z] in station axes, normal to the spin axis)");
+      const Eigen::Vector3d normal = *dir - dir->dot(p.axis) * p.axis;
+      if (!(normal.norm() > 1e-6 * dir->norm()))
+        d->fail("momentum_direction", "lies on the spin axis: the wheel momentum must have a "
+                                      "component normal to it");
+      w.momentumDirection = *dir;
+      w.initialAngle = d->optionalNumber("initial_angle_deg").value_or(0.0) * M_PI / 180.0;
+      if (!std::isfinite(w.initialAngle)) d->fail("initial_angle_deg", "must be finite");
+      d->finish();
+      p.wobbleDamper = w;
+    }
     t->finish();
   }
   if (auto t = top.optionalTable("simulation")) {

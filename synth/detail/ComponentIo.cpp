@@ -79,6 +79,23 @@ void writeInts(const Object& g, const std::string& name, const std::vector<std::
   writeDataset(g, name, v.data(), {static_cast<hsize_t>(v.size())});
 }
 
+/// A sparse matrix as the group `name` with CSC data, indices, indptr and shape (SciPy's layout).
+void writeCsc(const Object& parent, const std::string& name, Eigen::SparseMatrix<double> m,
+              const std::string& units) {
+  m.makeCompressed(); // column-major: compressed storage is CSC
+  const auto n = static_cast<std::size_t>(m.cols());
+  const auto nnz = static_cast<std::size_t>(m.nonZeros());
+  const std::vector<std::int64_t> indptr(m.outerIndexPtr(), m.outerIndexPtr() + n + 1);
+  const std::vector<std::int64_t> indices(m.innerIndexPtr(), m.innerIndexPtr() + nnz);
+  const std::vector<std::int64_t> shape{m.rows(), m.cols()};
+  Object g = createGroup(parent, name);
+  writeDataset(g, "data", m.valuePtr(), {nnz}, units);
+  writeInts(g, "indices", indices);
+  writeInts(g, "indptr", indptr);
+  writeInts(g, "shape", shape);
+  g.h.close(g.at);
+}
+
 std::string shapeText(const std::vector<hsize_t>& dims) {
   std::string s = "[";
   for (std::size_t i = 0; i < dims.size(); ++i) s += (i ? ", " : "") + std::to_string(dims[i]);
@@ -214,6 +231,17 @@ void writeComplexModes(const Object& parent, const ComplexModes& x, const UnitNa
     writeComplexMatrix(i, "softening", x.interface->softening, loads + per);
     writeComplexMatrix(i, "reaction", x.interface->reaction, loads + per);
     writeDataset(i, "steady_load", x.interface->steadyLoad.data(), {6}, loads);
+    const ComplexInterface& ci = *x.interface;
+    if (ci.steadyForce.size() > 0) { // G, K_c and f_c - K_c u_s, for section loads
+      if (x.coriolis)
+        writeCsc(i, "coriolis_matrix", ci.coriolisMatrix, u.massMatrix() + " /" + u.T);
+      if (x.softening)
+        writeCsc(i, "softening_matrix", ci.softeningMatrix, u.massMatrix() + " /" + u.T + "^2");
+      writeVector(i, "steady_force", ci.steadyForce,
+                  u.F + " (components 1-3), " + u.F + "*" + u.L + " (components 4-6)");
+      writeVector(i, "steady_displacement", ci.steadyDisplacement,
+                  u.L + " (components 1-3), rad (components 4-6)");
+    }
     i.h.close(i.at);
   }
   g.h.close(g.at);
@@ -250,6 +278,15 @@ ComplexModes readComplexModes(const Object& parent, hsize_t nDof) {
     ci.softening = readComplexMatrix(i, "softening", 6, n);
     ci.reaction = readComplexMatrix(i, "reaction", 6, n);
     ci.steadyLoad = readVector(i, "steady_load", 6);
+    if (hasLink(i, "steady_force")) {
+      ci.steadyForce = readVector(i, "steady_force", nDof);
+      ci.steadyDisplacement = readVector(i, "steady_displacement", nDof);
+      const auto nd = static_cast<Eigen::Index>(nDof);
+      ci.coriolisMatrix.resize(nd, nd);
+      ci.softeningMatrix.resize(nd, nd);
+      if (x.coriolis) ci.coriolisMatrix = readCsc(openChild(i, "coriolis_matrix"), nDof);
+      if (x.softening) ci.softeningMatrix = readCsc(openChild(i, "softening_matrix"), nDof);
+    }
     x.interface = std::move(ci);
   }
   return x;
@@ -424,6 +461,22 @@ void validate(const ComponentModes& c, const std::string& file) {
                      allFinite(i->reaction.real()) && allFinite(i->reaction.imag()) &&
                      allFinite(i->steadyLoad),
                  "complex_modes interface has non-finite values");
+      if (i->steadyForce.size() > 0) {
+        ck.size(i->steadyForce.size(), nDof, "complex_modes interface steady_force (n_dof)");
+        ck.size(i->steadyDisplacement.size(), nDof,
+                "complex_modes interface steady_displacement (n_dof)");
+        for (const Eigen::SparseMatrix<double>* a : {&i->coriolisMatrix, &i->softeningMatrix}) {
+          ck.size(a->rows(), nDof, "complex_modes interface matrix rows (n_dof)");
+          ck.size(a->cols(), nDof, "complex_modes interface matrix columns (n_dof)");
+          for (int k = 0; k < a->outerSize(); ++k)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(*a, k); it; ++it)
+              ck.require(std::isfinite(it.value()),
+                         "complex_modes interface matrices have non-finite values");
+        }
+        ck.require(allFinite(i->steadyForce) && allFinite(i->steadyDisplacement),
+                   "complex_modes interface steady_force or steady_displacement has non-finite "
+                   "values");
+      }
     }
   }
   if (const auto& k = c.geometricStiffness) {
@@ -501,21 +554,7 @@ void writeComponentGroup(const Object& components, const ComponentModes& c) {
     writeMatrix(modes, "shapes", c.shapes, u.shape());
     modes.h.close(modes.at);
   }
-  {
-    Eigen::SparseMatrix<double> m = c.mass; // column-major: compressed storage is CSC
-    m.makeCompressed();
-    const auto n = static_cast<std::size_t>(m.cols());
-    const auto nnz = static_cast<std::size_t>(m.nonZeros());
-    const std::vector<std::int64_t> indptr(m.outerIndexPtr(), m.outerIndexPtr() + n + 1);
-    const std::vector<std::int64_t> indices(m.innerIndexPtr(), m.innerIndexPtr() + nnz);
-    const std::vector<std::int64_t> shape{m.rows(), m.cols()};
-    Object mass = createGroup(g, "mass");
-    writeDataset(mass, "data", m.valuePtr(), {nnz}, u.massMatrix());
-    writeInts(mass, "indices", indices);
-    writeInts(mass, "indptr", indptr);
-    writeInts(mass, "shape", shape);
-    mass.h.close(mass.at);
-  }
+  writeCsc(g, "mass", c.mass, u.massMatrix());
   {
     Object rigid = createGroup(g, "rigid");
     writeDataset(rigid, "mass", &c.rigid.mass, {}, u.M);

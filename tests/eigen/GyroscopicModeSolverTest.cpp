@@ -55,12 +55,6 @@ void stateForms(const GyroMatrices& g, const GyroscopicModeResult& r, Eigen::Mat
   PE = P.adjoint() * EP;
 }
 
-double maxRelativeError(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
-  double e = 0.0;
-  for (Index j = 0; j < a.size(); ++j) e = std::max(e, std::abs(a(j) - b(j)) / std::abs(b(j)));
-  return e;
-}
-
 Eigen::VectorXcd leftResidual(const GyroMatrices& g, const GyroscopicModeResult& r, Index j) {
   const C s = r.eigenvalues(j);
   const Eigen::VectorXcd y = r.leftShapes.col(j);

@@ -5,6 +5,7 @@
 #include "solve/ArtificialGravitySystem.hpp"
 
 #include "Eq40Reference.hpp"
+#include "HalfRange.hpp"
 #include "RungeKutta4.hpp"
 
 #include "fem/ConstrainedSystem.hpp"
@@ -119,11 +120,12 @@ TEST(ArtificialGravity, Figure19LoadsMatchTheSimultaneousSolutionOfEq40) {
   EXPECT_LT(worstD, 1e-6 * peak) << "modal displacement";
 }
 
-TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
-  // Every pair of the stubbed beam, spun at 1.5 rad/s (Coriolis and softening): the clamp
-  // reaction and the inertial sum are the same load (no mass at the clamped grid). With the
-  // centrifugal tension the two differ by D^T K_G q, the moment of the prestress under rigid
-  // rotation, which K_G of the undeformed geometry does not balance (docs/theory.md).
+/// Every pair of the stubbed beam spun at 1.5 rad/s: the clamp reaction -(K + K_G) q and the
+/// inertial sum are the same load at any state (no mass at the clamped grid), with random
+/// coordinates on every pair and on the `low` lowest pairs only (where the high pairs' w^2 times
+/// their backward errors does not hide the moment of the steady load). Without the tension the
+/// moments differ by that moment, which the model's K then lacks: compare the forces only.
+void bothLoadMethodsAgree(bool stiffening, Index low) {
   solve::SpinningStation st;
   st.mass = 2.0;
   st.cg = Vector3d(-0.3, 0, 0);
@@ -131,7 +133,7 @@ TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
   st.nominalSpin = Vector3d(0, 0, 1.5);
   solve::SpinningAppendage ap;
   ap.name = "beam";
-  ap.component = spinningComponent(beamDeck(), 1.5, false, 42);
+  ap.component = spinningComponent(beamDeck(), 1.5, stiffening, 42);
   ASSERT_EQ(ap.component.complexModes->frequencyHz.size(), 42);
   // The component spins about its root at O_B: put the system's centre of mass there.
   const synth::RigidProperties& r = ap.component.rigid;
@@ -151,9 +153,14 @@ TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   solve::SpinningSnapshot snap;
-  for (int trial = 0; trial < 5; ++trial) {
+  const Index N = sys.pairCount(0);
+  for (int trial = 0; trial < 10; ++trial) {
     Eigen::VectorXd yt = y;
-    for (Index i = 13; i < yt.size(); ++i) yt[i] = 1e-3 * u(rng);
+    for (Index k = 0; k < N; ++k)
+      if (trial < 5 || k < low) {
+        yt[13 + k] = 1e-3 * u(rng);
+        yt[13 + N + k] = 1e-3 * u(rng);
+      }
     yt.segment<3>(10) += 0.05 * Vector3d(u(rng), u(rng), u(rng));
     ASSERT_EQ(sys.snapshot(0.1, yt, snap), solve::EvaluationStatus::Ok);
     const auto& a = snap.modalAcceleration[0];
@@ -161,11 +168,29 @@ TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
     Eigen::Matrix<double, 6, 1> ea, ed;
     ea << a.force, a.moment;
     ed << d.force, d.moment;
-    // Measured 5e-8: the pairs up to 1e4 rad/s carry their backward errors times w^2.
-    EXPECT_LT((ea - ed).norm(), 1e-6 * ed.norm()) << "trial " << trial << "\n"
+    if (!stiffening) {
+      ea.tail<3>().setZero();
+      ed.tail<3>().setZero();
+    }
+    // Measured 5e-8 with every pair (those up to 1e4 rad/s carry their backward errors times
+    // w^2), 2e-6 with the lowest four; the moment of the steady load is 1e-3 of the loads there.
+    EXPECT_LT((ea - ed).norm(), 1e-5 * ed.norm()) << "trial " << trial << "\n"
                                                   << ea.transpose() << "\n"
                                                   << ed.transpose();
   }
+}
+
+TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPair) {
+  // Coriolis and softening, no tension.
+  bothLoadMethodsAgree(false, 4);
+}
+
+TEST(ArtificialGravity, BothLoadMethodsAgreeWithEveryPairUnderTheCentrifugalTension) {
+  // With the tension, the clamp reaction carries D^T K_G q, the moment of the prestress turned
+  // with the points, and the inertial sum the moment of the steady centrifugal load about the
+  // points' displacements (docs/theory.md): the same moment, from K_G's element tensions on one
+  // side and from the steady force on the other.
+  bothLoadMethodsAgree(true, 4);
 }
 
 TEST(ArtificialGravity, ModesAtAnotherSpinAreRefusedByName) {
@@ -199,15 +224,7 @@ namespace {
 struct Nutation {
   std::vector<double> t, wx;
   double momentumDrift = 0; // max |H(t) - H(0)| / |H(0)|, H the total angular momentum in N
-  double amplitude(double t0, double t1) const {
-    double lo = 1e300, hi = -1e300;
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= t0 && t[i] <= t1) {
-        lo = std::min(lo, wx[i]);
-        hi = std::max(hi, wx[i]);
-      }
-    return 0.5 * (hi - lo);
-  }
+  double amplitude(double t0, double t1) const { return test::halfRange(t, wx, t0, t1); }
 };
 
 /// A rigid station spinning at 1 rad/s about its major axis z (I = 600, 600, 1000), started with

@@ -220,8 +220,9 @@ std::vector<double> linearisedFrequencies(solve::CoupledSystem& sys, double rate
   std::sort(up.begin(), up.end(), [](auto x, auto z) { return x.imag() < z.imag(); });
   std::vector<double> w;
   for (std::size_t i = 0; i < up.size(); ++i) {
-    if (i < 2) // conservative: the lowest pairs are on the imaginary axis
+    if (i < 2) { // conservative: the lowest pairs are on the imaginary axis
       EXPECT_LT(std::abs(up[i].real()), 1e-6 * std::abs(up[i])) << "eigenvalue " << up[i];
+    }
     w.push_back(up[i].imag());
   }
   return w;

@@ -7,9 +7,12 @@
 // one-line error naming file:line:column and the key, with nothing written.
 #include "synth/detail/Hdf5.hpp"
 #include "tests/solve/Eq40Reference.hpp"
+#include "tests/solve/HalfRange.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
+#include <Eigen/Geometry>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -239,9 +242,121 @@ TEST_F(SpinningSimulate, KeysTheSpinningStationDoesNotTakeAreNamed) {
                 "force\\[1\\]\\.grid: the station is rigid and has no grids");
   expectFailure(variant("cut.toml", "modes = \"all\"",
                         "modes = \"all\"\n[[appendage.cut]]\nname = \"root\"\ngrid = 1\n"
-                        "outboard = [2]"),
-                "appendage\\[1\\]\\.cut\\[1\\]: section loads of a spinning appendage are not");
+                        "outboard = [7]"),
+                "appendage\\[1\\]\\.cut\\[1\\]\\.outboard: grid 7 is not in appendage mass");
+  // [spin.wobble_damper] with one key changed or added: (file, keys, message).
+  const std::vector<std::array<std::string, 3>> dampers{
+      {"wd1.toml", "momentum_direction = [0.0, 0.0, 2.0]", "momentum_direction: lies on the spin"},
+      {"wd2.toml", "gimbal_inertia = 0.0", "gimbal_inertia: must be > 0"},
+      {"wd3.toml", "spring = -1.0", "spring: must be >= 0"},
+      {"wd4.toml", "stiffness = 1.0", "stiffness: "}};
+  for (const auto& [file, key, message] : dampers) {
+    std::string keys =
+        "momentum = 20.0\ngimbal_inertia = 1.0\nmomentum_direction = [1.0, 0.0, 0.0]\n";
+    const std::string name = key.substr(0, key.find(' '));
+    if (const auto at = keys.find(name + " ="); at != std::string::npos)
+      keys.erase(at, keys.find('\n', at) + 1 - at);
+    expectFailure(variant(file, "axis = [0.0, 0.0, 1.0]",
+                          "axis = [0.0, 0.0, 1.0]\n[spin.wobble_damper]\n" + keys + key),
+                  "spin\\.wobble_damper\\." + message);
+  }
   expectFailure(variant("perturb.toml", "axis = [0.0, 0.0, 1.0]",
                         "axis = [0.0, 0.0, 1.0]\ninitial_rate_perturbation = [0.1]"),
                 "spin\\.initial_rate_perturbation: ");
+}
+
+TEST_F(SpinningSimulate, SectionLoadAtTheRootIsTheInterfaceLoad) {
+  // A cut at the interface grid with the mass's grid outboard: by modal acceleration the same sum
+  // of inertial forces as the interface load (appendage and station axes coincide here); by modal
+  // displacement the force summation equals the clamp reaction in the bar's plane (out of it the
+  // guide at grid 2 takes a part, which no cut through the bar sees).
+  const fs::path sc = variant("cut_root.toml", "modes = \"all\"",
+                              "modes = \"all\"\n[[appendage.cut]]\nname = \"root\"\ngrid = 1\n"
+                              "outboard = [2]");
+  const Result r = runFlexdyn("simulate " + sc.string() + " --out cut.h5 -q", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const flexdyn::solve::ResultsReader res(dir_ / "cut.h5");
+  using flexdyn::test::column;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto ma = column(res, "/loads/mass/modal_acceleration/force", c);
+    const auto cut = column(res, "/loads/mass/sections/root/force", c);
+    const double scale = std::max(flexdyn::test::peak(ma), 1.0);
+    EXPECT_LT(flexdyn::test::maxDifference(ma, cut), 1e-9 * scale) << "force " << c;
+    const auto mam = column(res, "/loads/mass/modal_acceleration/moment", c);
+    const auto cutm = column(res, "/loads/mass/sections/root/moment", c);
+    EXPECT_LT(flexdyn::test::maxDifference(mam, cutm), 1e-9 * scale) << "moment " << c;
+  }
+  for (std::size_t c = 0; c < 2; ++c) {
+    const auto md = column(res, "/loads/mass/modal_displacement/force", c);
+    const auto cut = column(res, "/loads/mass/sections/root/modal_displacement/force", c);
+    EXPECT_LT(flexdyn::test::maxDifference(md, cut), 1e-6 * flexdyn::test::peak(md)) << c;
+  }
+}
+
+TEST_F(SpinningSimulate, WobbleDamperDampsTheNutation) {
+  // The rigid station of tests/solve/ArtificialGravityTest.cpp's wobble damper (I = 600, 600,
+  // 1000 about its centre, spinning at 1 rad/s, 0.05 rad/s transverse), from the scenario keys.
+  auto scenario = [&](const std::string& name, bool damper) {
+    std::string text = R"([units]
+length = "m"
+mass = "kg"
+time = "s"
+force = "N"
+
+[station]
+mass = 100.0
+inertia = [[600.0, 0.0, 0.0], [0.0, 600.0, 0.0], [0.0, 0.0, 1000.0]]
+
+[spin]
+rate = 1.0
+axis = [0.0, 0.0, 1.0]
+initial_rate_perturbation = [0.05, 0.0, 0.0]
+)";
+    if (damper)
+      text += "[spin.wobble_damper]\nmomentum = 20.0\ngimbal_inertia = 1.0\nspring = 0.45\n"
+              "damping = 0.4\nmomentum_direction = [1.0, 0.0, 0.0]\n";
+    text += "\n[simulation]\nduration = 240.0\noutput_interval = 0.02\nintegrator = \"adams\"\n"
+            "rtol = 1e-10\natol = 1e-12\nsummary_interval = 60.0\n";
+    std::ofstream(dir_ / name) << text;
+    const Result r = runFlexdyn(
+        "simulate " + name + " --out " + name + ".h5 --listing " + name + ".txt -q", dir_);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return fs::path(dir_ / (name + ".h5"));
+  };
+  using flexdyn::test::column;
+  using flexdyn::test::halfRange;
+  const flexdyn::solve::ResultsReader off(scenario("wd_off.toml", false));
+  const std::vector<double> t = off.time();
+  EXPECT_NEAR(halfRange(t, column(off, "/states/rate", 0), 200, 240), 0.05, 1e-6);
+  const flexdyn::solve::ResultsReader on(scenario("wd_on.toml", true));
+  const std::vector<double> wx = column(on, "/states/rate", 0);
+  EXPECT_LT(halfRange(t, wx, 200, 240), 1e-3 * 0.05);
+  // The damper's torque is the rate of change of the station's own angular momentum (N axes):
+  // C_0 I omega at the end minus at the start is the integral of C_0 T (trapezoids).
+  std::vector<std::vector<double>> q(4), w(3), T(3);
+  for (std::size_t c = 0; c < 4; ++c) q[c] = column(on, "/states/attitude", c);
+  for (std::size_t c = 0; c < 3; ++c) {
+    w[c] = column(on, "/states/rate", c);
+    T[c] = column(on, "/control/wobble_damper/torque", c);
+  }
+  auto C0 = [&](std::size_t k) {
+    const Eigen::Quaterniond qk(q[0][k], q[1][k], q[2][k], q[3][k]);
+    return qk.normalized().toRotationMatrix();
+  };
+  const Eigen::Vector3d I(600, 600, 1000);
+  auto H = [&](std::size_t k) {
+    return Eigen::Vector3d(C0(k) * I.cwiseProduct(Eigen::Vector3d(w[0][k], w[1][k], w[2][k])));
+  };
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+    const Eigen::Vector3d a = C0(k) * Eigen::Vector3d(T[0][k], T[1][k], T[2][k]);
+    const Eigen::Vector3d b = C0(k + 1) * Eigen::Vector3d(T[0][k + 1], T[1][k + 1], T[2][k + 1]);
+    integral += 0.5 * (t[k + 1] - t[k]) * (a + b);
+  }
+  EXPECT_GT(integral.norm(), 1.0); // it does act
+  EXPECT_LT((H(t.size() - 1) - H(0) - integral).norm(), 1e-3 * 20.0);
+  // The gimbal's states and the torque are in the listing.
+  const std::string listing = slurp(dir_ / "wd_on.toml.txt");
+  EXPECT_NE(listing.find("WOBBLE DAMPER"), std::string::npos);
+  EXPECT_NE(listing.find("CONTROL SYSTEM TORQUE"), std::string::npos);
 }
