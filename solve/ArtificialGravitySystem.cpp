@@ -3,6 +3,7 @@
 #include "fem/CrossProductMatrix.hpp"
 #include "synth/ModalInvariants.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -329,6 +330,17 @@ ArtificialGravitySystem::ArtificialGravitySystem(SpinningStation station,
                                ": the spinning station is rigid, give a point");
     forces_.push_back({std::move(f)});
   }
+}
+
+std::vector<double> ArtificialGravitySystem::forceBreakpoints() const {
+  std::vector<double> t;
+  for (const Force& f : forces_) {
+    const std::vector<double> b = f.spec.history.breakpoints();
+    t.insert(t.end(), b.begin(), b.end());
+  }
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
 }
 
 Eigen::VectorXd ArtificialGravitySystem::steadyState() const {

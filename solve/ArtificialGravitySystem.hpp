@@ -116,6 +116,9 @@ public:
   /// Centre of mass of the whole system from O_B (S axes, undeformed).
   const Eigen::Vector3d& systemCentreOfMass() const { return cSys_; }
 
+  /// Times at which an applied force's history has a corner or a jump, sorted, without repeats.
+  std::vector<double> forceBreakpoints() const;
+
   /// y' = F(t, y); no heap allocation.
   EvaluationStatus derivatives(double t, const double* y, double* ydot);
   EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, SpinningSnapshot& out);

@@ -86,6 +86,7 @@ public:
 class SpinningOde final : public OdeOf<ArtificialGravitySystem> {
 public:
   using OdeOf::OdeOf;
+  std::vector<double> breakpoints() const override { return s_.forceBreakpoints(); }
   EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) override {
     const EvaluationStatus st = s_.snapshot(t, y, work_);
     if (st != EvaluationStatus::Ok) return st;

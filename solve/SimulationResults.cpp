@@ -268,6 +268,7 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
   if (setup.options.integrator == IntegratorKind::GeneralizedAlpha)
     w.attribute("/", "rho_infinity", setup.options.rhoInfinity);
   w.attribute("/", "steps", static_cast<std::int64_t>(r.steps));
+  w.attribute("/", "restarts", static_cast<std::int64_t>(r.restarts));
   w.attribute("/", "rhs_evaluations", static_cast<std::int64_t>(r.rhsEvaluations));
   w.attribute("/", "forces", joined(setup.forceLabels, "; "));
   w.attribute("/", "load_axes",

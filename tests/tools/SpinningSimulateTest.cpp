@@ -184,6 +184,8 @@ TEST_F(SpinningSimulate, ShippedSpinningStationRuns) {
   const Result r = runFlexdyn("simulate spinning_station.toml --out station.h5 -q", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const flexdyn::solve::ResultsReader res(dir_ / "station.h5");
+  // CVODE stops and restarts at the thruster pulse's start and end (1 s and 1.5 s).
+  EXPECT_EQ(h5::readIntAttribute(h5::openReadOnly((dir_ / "station.h5").string()), "restarts"), 2);
   // Every pair retained, undamped: the clamp reaction and the inertial sum are the same load in
   // the bar's plane (out of it, and in the moment, the guide at grid 2 takes a part). The damped
   // mass_plus_x's differ by the damping force, which the clamp reaction K q does not carry.

@@ -75,9 +75,9 @@ int runSimulate(const std::vector<std::string>& args) {
   if (!quiet)
     std::fprintf(stderr,
                  "flexdyn simulate: %g %s simulated in %.3f s wall (%.0fx real time), %ld steps, "
-                 "%ld evaluations (%s); wrote %s\n",
+                 "%ld restarts, %ld evaluations (%s); wrote %s\n",
                  setup.options.duration, setup.units.time.c_str(), res.wallSeconds,
-                 setup.options.duration / std::max(res.wallSeconds, 1e-9), res.steps,
+                 setup.options.duration / std::max(res.wallSeconds, 1e-9), res.steps, res.restarts,
                  res.rhsEvaluations, solve::toString(setup.options.integrator), out.c_str());
   return 0;
 }
