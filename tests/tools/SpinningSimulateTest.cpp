@@ -362,3 +362,46 @@ initial_rate_perturbation = [0.05, 0.0, 0.0]
   EXPECT_NE(listing.find("WOBBLE DAMPER"), std::string::npos);
   EXPECT_NE(listing.find("CONTROL SYSTEM TORQUE"), std::string::npos);
 }
+
+TEST_F(SpinningSimulate, BdfAndTheInitialPlacementGiveTheSameFigure19Loads) {
+  // Figure 19 again by BDF, with the system's centre of mass placed at (1, 2, 3) moving at
+  // (0.1, 0, 0) and the station turned 45 deg about z at t = 0: uniform motion and a turn about
+  // the spin axis change nothing in station axes, so the loads are still eq. 40's.
+  std::string text = kFigure19;
+  text.replace(text.find("integrator = \"adams\""), 20, "integrator = \"bdf\"");
+  text += "\n[initial]\nposition = [1.0, 2.0, 3.0]\nvelocity = [0.1, 0.0, 0.0]\n"
+          "attitude = [0.9238795325112867, 0.0, 0.0, 0.3826834323650898]\n";
+  std::ofstream(dir_ / "fig19_bdf.toml") << text;
+  const Result r = runFlexdyn("simulate fig19_bdf.toml --out fig19_bdf.h5", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("(bdf)"), std::string::npos) << r.err;
+  const flexdyn::solve::ResultsReader res(dir_ / "fig19_bdf.h5");
+  using flexdyn::test::column;
+  // t = 0: O_B is the centre of mass to 1e-8 m here (the centre is 1e9 times the mass).
+  const double p0[3] = {1.0, 2.0, 3.0}, v0[3] = {0.1, 0.0, 0.0},
+               q0[4] = {0.9238795325112867, 0.0, 0.0, 0.3826834323650898};
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_NEAR(column(res, "/states/position", c)[0], p0[c], 1e-8) << c;
+    EXPECT_NEAR(column(res, "/states/velocity", c)[0], v0[c], 1e-7) << c;
+  }
+  for (std::size_t c = 0; c < 4; ++c)
+    EXPECT_NEAR(column(res, "/states/attitude", c)[0], q0[c], 1e-15) << c;
+  const std::vector<double> t = res.read("/time").values;
+  const flexdyn::test::Eq40Reference reference(kM1, kK1, kK2, kW, kA0);
+  const double us = kM1 * kW * kW * kR1 / (kK1 - kM1 * kW * kW);
+  const Eigen::Vector2d steady(kK1 * us, 0);
+  double peak = 0, worst = 0;
+  for (const char* m : {"modal_acceleration", "modal_displacement"}) {
+    const std::string path = std::string("/loads/mass/") + m + "/force";
+    const std::vector<double> fx = column(res, path, 0), fy = column(res, path, 1);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const Eigen::Vector2d ref = reference(t[k]);
+      peak = std::max(peak, ref.norm());
+      worst = std::max(worst, (Eigen::Vector2d(fx[k], fy[k]) - steady - ref).norm());
+    }
+  }
+  std::printf("Figure 19 by BDF, placed and turned: max |F - eq. 40| / peak = %.2e\n",
+              worst / peak);
+  EXPECT_GT(peak, 0.1);
+  EXPECT_LT(worst, 1e-6 * peak); // measured 1.5e-7
+}
