@@ -199,8 +199,11 @@ TEST_F(SpinningSimulate, ShippedSpinningStationRuns) {
       EXPECT_LT(flexdyn::test::maxDifference(a, d), 1e-6 * flexdyn::test::peak(d)) << j << c;
     }
   }
-  // The wobble: the transverse rate stays of the perturbation's size.
-  EXPECT_LT(flexdyn::test::peak(flexdyn::test::column(res, "/states/rate", 0)), 0.1);
+  // The wobble (the initial transverse rate, the pulse and the damper's own momentum normal to
+  // the spin) dies out under the wobble damper: measured 0.087 rad/s over the first 2 s, 0.0022
+  // over the last 2 s.
+  const std::vector<double> t = res.time(), wx = flexdyn::test::column(res, "/states/rate", 0);
+  EXPECT_LT(flexdyn::test::halfRange(t, wx, 8, 10), 0.1 * flexdyn::test::halfRange(t, wx, 0, 2));
 }
 
 TEST_F(SpinningSimulate, KeysTheSpinningStationDoesNotTakeAreNamed) {
