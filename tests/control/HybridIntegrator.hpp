@@ -12,6 +12,8 @@
 // (past the crossing), onEvent is called there and the switching functions re-read as the new
 // reference. Events closer together than a step are found in order; two crossings of one
 // function within a step are not (keep the step small against the modes' durations).
+#include "control/ControlBlock.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -104,5 +106,56 @@ std::vector<HybridEvent> integrateHybrid(System& sys, double t0, Eigen::VectorXd
   }
   return events;
 }
+
+/// A plant driven by one control::ControlBlock, as a System for integrateHybrid: the plant's
+/// states z first, the block's states x after them. Plant provides
+///   int size() const;
+///   void sensors(double t, const double* z, double* u) const;      // the block's inputs
+///   void derivatives(double t, const double* z, const double* y, double* zdot) const;
+/// (y: the block's outputs). eventStates holds the whole state after every event.
+template <class Plant> class ClosedLoop {
+public:
+  ClosedLoop(const Plant& plant, control::ControlBlock& block)
+      : plant_(plant), block_(block), u_(block.inputCount()), y_(block.outputCount()) {}
+
+  int size() const { return plant_.size() + block_.stateCount(); }
+  int switchCount() const { return block_.switchCount(); }
+
+  /// The block's states and mode at t0 from the plant part of y (set by the caller).
+  void initialize(double t0, Eigen::VectorXd& y) {
+    plant_.sensors(t0, y.data(), u_.data());
+    block_.initialize(t0, u_.data(), y.data() + plant_.size());
+  }
+  void derivatives(double t, const double* y, double* ydot) const {
+    const double* x = y + plant_.size();
+    plant_.sensors(t, y, u_.data());
+    block_.outputs(t, x, u_.data(), y_.data());
+    plant_.derivatives(t, y, y_.data(), ydot);
+    block_.derivatives(t, x, u_.data(), ydot + plant_.size());
+  }
+  void switching(double t, const double* y, double* g) const {
+    plant_.sensors(t, y, u_.data());
+    block_.switching(t, y + plant_.size(), u_.data(), g);
+  }
+  void onEvent(double t, double* y, const std::vector<int>& crossed) {
+    plant_.sensors(t, y, u_.data());
+    block_.onEvent(t, y + plant_.size(), u_.data(), crossed);
+    eventStates.push_back(Eigen::Map<const Eigen::VectorXd>(y, size()));
+  }
+  /// The block's outputs at (t, y).
+  Eigen::VectorXd outputs(double t, const Eigen::VectorXd& y) const {
+    plant_.sensors(t, y.data(), u_.data());
+    Eigen::VectorXd out(block_.outputCount());
+    block_.outputs(t, y.data() + plant_.size(), u_.data(), out.data());
+    return out;
+  }
+
+  std::vector<Eigen::VectorXd> eventStates;
+
+private:
+  const Plant& plant_;
+  control::ControlBlock& block_;
+  mutable Eigen::VectorXd u_, y_;
+};
 
 } // namespace flexdyn::test
