@@ -68,8 +68,9 @@ protected:
   void TearDown() override { fs::remove_all(dir_); }
 
   /// A coupled-solver-like results file: time, one appendage's loads by both methods, an
-  /// attitude quaternion, hinge angles and modal coordinates (no units on the latter).
-  fs::path writeResults(const std::string& name = "run.h5") {
+  /// attitude quaternion, hinge angles and modal coordinates (no units on the latter); with
+  /// `control`, a wobble damper's gimbal angle and torque.
+  fs::path writeResults(const std::string& name = "run.h5", bool control = false) {
     const fs::path file = dir_ / name;
     Writer w(file);
     w.rootAttribute("units_length", "ft");
@@ -99,6 +100,10 @@ protected:
     std::vector<double> grid(nt * 2 * 6);
     for (size_t i = 0; i < grid.size(); ++i) grid[i] = 1e-3 * static_cast<double>(i);
     w.dataset("/grids/displacement", grid, {hsize_t(nt), 2, 6}, "ft");
+    if (control) {
+      w.dataset("/control/wobble_damper/gimbal_angle", h, {hsize_t(nt)}, "rad");
+      w.dataset("/control/wobble_damper/torque", f, {hsize_t(nt), 3}, "lbf*ft");
+    }
     return file;
   }
 
@@ -183,6 +188,22 @@ TEST_F(PlotCommand, WhatSelectsOneGroupAndFormatOneType) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "states_hinge_angles_array1.svg"));
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+}
+
+TEST_F(PlotCommand, ControlDrawsEveryControlSystemHistory) {
+  const fs::path file = writeResults("control.h5", true);
+  const fs::path out = dir_ / "control";
+  Result r = runFlexdyn(
+      "plot " + file.string() + " --what control --format svg --out " + out.string(), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "control_wobble_damper_gimbal_angle.svg"));
+  EXPECT_TRUE(fs::exists(out / "control_wobble_damper_torque.svg"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 2);
+  // A run without control systems says so, and writes nothing.
+  r = runFlexdyn("plot " + writeResults().string() + " --what control --out none", dir_);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("no control-system histories under /control"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
 }
 
 TEST_F(PlotCommand, DatasetsWithSelectors) {

@@ -7,6 +7,7 @@
 //   attitude  /states/... whose name has "attitude", "quaternion", "euler" or "rate"
 //   hinges    /states/... whose name has "hinge" or "theta"
 //   modes     /states/... whose name has "mode", "modal" or "xi"
+//   control   every /control/<system>/... history (the wobble damper's gimbal and torque)
 //   --datasets /a,/b   any [nt] or [nt,k] dataset; /a[i] one column, /a[i,j] a [nt,m,n] slice
 //   campbell  a modal database's campbell/ tables: frequency against spin rate, with the
 //             1x and 2x spin lines (flexdyn modes --spin-rates)
@@ -153,6 +154,17 @@ public:
       solve::ResultsSeries s = r_.read(path);
       if (s.dims.empty() || s.dims[0] != r_.time().size() || s.dims.size() > 2) continue;
       taken.insert(path);
+      dataset(std::move(s), {});
+    }
+    return figures.size() - before;
+  }
+
+  /// Every history of the control systems (/control/<system>/...).
+  size_t control() {
+    const size_t before = figures.size();
+    for (const std::string& path : r_.datasets("/control")) {
+      solve::ResultsSeries s = r_.read(path);
+      if (s.dims.empty() || s.dims[0] != r_.time().size() || s.dims.size() > 2) continue;
       dataset(std::move(s), {});
     }
     return figures.size() - before;
@@ -352,7 +364,7 @@ int runPlot(const std::vector<std::string>& args) {
   desc.add_options()("results", po::value<std::string>()->required(), "results file (HDF5)")(
       "out", po::value<std::string>()->required(), "directory for the plots (created)")(
       "what", po::value<std::string>(),
-      "loads | attitude | hinges | modes | all (default: all, or none with --datasets); "
+      "loads | attitude | hinges | modes | control | all (default: all, or none with --datasets); "
       "campbell for a modal database")("component", po::value<std::string>(),
                                        "campbell: only this component")(
       "datasets", po::value<std::string>(),
@@ -361,7 +373,7 @@ int runPlot(const std::vector<std::string>& args) {
   po::positional_options_description pos;
   pos.add("results", 1);
   po::variables_map vm;
-  if (!parseOptions("flexdyn plot RESULTS.h5 [--what loads|attitude|hinges|modes|all] "
+  if (!parseOptions("flexdyn plot RESULTS.h5 [--what loads|attitude|hinges|modes|control|all] "
                     "[--datasets /a,/b] --out DIR [--format png|svg|both]\n"
                     "       flexdyn plot DB.h5 --what campbell [--component NAME] --out DIR",
                     desc, pos, args, vm))
@@ -376,10 +388,11 @@ int runPlot(const std::vector<std::string>& args) {
       {"attitude", {"attitude", "quaternion", "euler", "rate"}},
       {"hinges", {"hinge", "theta"}},
       {"modes", {"mode", "modal", "xi"}}};
-  if (!what.empty() && what != "all" && what != "loads" && what != "campbell" &&
-      !kStateKeys.count(what))
-    throw UsageError{"--what must be loads, attitude, hinges, modes, all or campbell, not '" +
-                     what + "'"};
+  if (!what.empty() && what != "all" && what != "loads" && what != "control" &&
+      what != "campbell" && !kStateKeys.count(what))
+    throw UsageError{
+        "--what must be loads, attitude, hinges, modes, control, all or campbell, not '" + what +
+        "'"};
   if (what == "campbell" && vm.count("datasets"))
     throw UsageError{"--datasets plots a results file, not a Campbell table"};
 
@@ -403,6 +416,9 @@ int runPlot(const std::vector<std::string>& args) {
     if (what == kind || what == "all")
       if (b.states(kStateKeys.at(kind), taken) == 0 && what == kind)
         throw std::runtime_error(file + ": no " + kind + " histories under /states");
+  if (what == "control" || what == "all")
+    if (b.control() == 0 && what == "control")
+      throw std::runtime_error(file + ": no control-system histories under /control");
   if (vm.count("datasets")) {
     const std::vector<std::string> items = splitList(vm["datasets"].as<std::string>());
     if (items.empty()) throw UsageError{"--datasets: empty list"};
