@@ -75,11 +75,13 @@ std::vector<HybridEvent> integrateHybrid(System& sys, double t0, Eigen::VectorXd
   double t = t0;
   sys.switching(t, y.data(), gOld.data());
   while (t < tEnd) {
-    const double step = std::min(h, tEnd - t);
+    // The last step lands on tEnd (no sliver of a step left by round-off).
+    const bool last = tEnd - t <= h * (1 + 1e-9);
+    const double step = last ? tEnd - t : h;
     rk4Step(sys, t, y, step, yNew, k);
     if (!anyCrossed(t + step, yNew)) {
       y = yNew;
-      t += step;
+      t = last ? tEnd : t + step;
       gOld = gNew;
       after(t, y);
       continue;
