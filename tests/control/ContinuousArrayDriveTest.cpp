@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 using flexdyn::control::ContinuousArrayDrive;
 using flexdyn::control::ContinuousArrayDriveError;
