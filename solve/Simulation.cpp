@@ -134,6 +134,16 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   return st == EvaluationStatus::NonFinite ? 1 : -1; // 1: CVODE retries with a smaller step
 }
 
+int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
+  auto* u = static_cast<UserData*>(data);
+  const double tf = std::min(std::max(static_cast<double>(t), u->from), u->to);
+  const EvaluationStatus st = u->system->events(tf, N_VGetArrayPointer(y), g);
+  if (st == EvaluationStatus::Ok) return 0;
+  u->last = st;
+  u->lastTime = t;
+  return -1;
+}
+
 /// Owns the SUNDIALS objects of one run.
 struct Cvode {
   SUNContext ctx = nullptr;
@@ -276,6 +286,12 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
   check(CVodeSetMaxNumSteps(cv.mem, 100000000L), "CVodeSetMaxNumSteps");
   check(CVodeSetStopTime(cv.mem, segments[0].end), "CVodeSetStopTime");
   if (o.maxStep > 0) check(CVodeSetMaxStep(cv.mem, o.maxStep), "CVodeSetMaxStep");
+  const int ne = system.eventCount();
+  std::vector<int> found(static_cast<std::size_t>(ne));
+  if (ne > 0) {
+    check(CVodeRootInit(cv.mem, ne, roots), "CVodeRootInit");
+    check(CVodeSetNoInactiveRootWarn(cv.mem), "CVodeSetNoInactiveRootWarn");
+  }
   // A step near round-off of t is a diverging or ill-scaled problem, not one to crawl through.
   check(CVodeSetMinStep(cv.mem, 1e-14 * o.duration), "CVodeSetMinStep");
   check(CVodeSetErrFile(cv.mem, nullptr), "CVodeSetErrFile"); // the failure is reported below
@@ -302,10 +318,28 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
     ++res.restarts;
   };
   sunrealtype t = 0;
-  // To tout (a print time by dense output, or the segment's end); false, with the failure
-  // recorded, if CVODE fails.
+  // At a located event: the system's new mode (and state), a new multistep history from there.
+  const auto event = [&] {
+    check(CVodeGetRootInfo(cv.mem, found.data()), "CVodeGetRootInfo");
+    for (int i = 0; i < ne; ++i)
+      if (found[static_cast<std::size_t>(i)] != 0)
+        res.events.push_back({t, i, found[static_cast<std::size_t>(i)]});
+    Eigen::VectorXd ye = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n);
+    system.onEvent(t, ye, found);
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n) = ye;
+    count();
+    check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
+    check(CVodeSetStopTime(cv.mem, segments[p].end), "CVodeSetStopTime");
+    ud.lastUpdate = -1;
+  };
+  // To tout (a print time by dense output, or the segment's end), through the events on the
+  // way; false, with the failure recorded, if CVODE fails.
   const auto advance = [&](double tout) {
-    const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
+    int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
+    while (flag == CV_ROOT_RETURN) {
+      event();
+      flag = t < tout ? CVode(cv.mem, tout, cv.y, &t, CV_NORMAL) : CV_SUCCESS;
+    }
     if (flag >= 0) return true;
     sunrealtype tcur = t;
     if (CVodeGetCurrentTime(cv.mem, &tcur) != CV_SUCCESS) tcur = t;
@@ -450,6 +484,16 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
     else
       runCvode(ode, y0, o, times, out);
   });
+}
+
+SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& o) {
+  if (fixedStep(o.integrator))
+    throw std::invalid_argument(std::string("a first-order system is integrated by CVODE (adams "
+                                            "or bdf), not ") +
+                                toString(o.integrator));
+  const std::vector<double> times = outputTimes(o, y0, system.stateSize());
+  return integrate(system, y0, times, [&](Recorder& out) { runCvode(system, y0, o, times, out); });
 }
 
 SimulationResult simulate(ArtificialGravitySystem& system, const Eigen::VectorXd& y0,

@@ -11,6 +11,8 @@
 // The spinning station (solve/ArtificialGravitySystem.hpp) is integrated by the same CVODE
 // driver, over FirstOrderSystem; its snapshots fill Snapshot's rigid accelerations, interface
 // loads and forces.
+// Switching events (FirstOrderSystem::events: jets on and off, stick and slip) are located by
+// CVODE's root-finding; at each the system changes its mode (onEvent) and CVODE restarts there.
 // Numerical failures come back as a status with the time and a message; no result ever holds
 // non-finite values.
 
@@ -52,6 +54,14 @@ struct SimulationOptions {
 enum class SimulationStatus { Success, IntegratorFailure, SingularMass, NonFinite };
 const char* toString(SimulationStatus s);
 
+/// A located switching event: the time, the switching function and the direction of its crossing
+/// (+1 rising, -1 falling).
+struct SimulationEvent {
+  double time = 0;
+  int function = 0;
+  int direction = 0;
+};
+
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::Success;
   std::string message; // failures: what and when
@@ -61,6 +71,7 @@ struct SimulationResult {
   std::vector<Snapshot> snapshots;     // accelerations and loads at each output time
   long steps = 0, rhsEvaluations = 0, failedSteps = 0;
   long restarts = 0; // CVODE restarts at the histories' breakpoints (fixed step: 0)
+  std::vector<SimulationEvent> events; // in time order; CVODE restarts at each too
   double wallSeconds = 0;
 };
 
@@ -78,7 +89,20 @@ public:
   virtual EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) = 0;
   /// mass_update_steps: hold the mass matrix (true) or refresh it at the next evaluation.
   virtual void holdMass(bool) {}
+  /// Switching functions g(t, y), smooth between events; an event where one crosses zero.
+  virtual int eventCount() const { return 0; }
+  virtual EvaluationStatus events(double /*t*/, const double* /*y*/, double* /*g*/) {
+    return EvaluationStatus::Ok;
+  }
+  /// At an event: crossed[i] is +1 (g_i rising through zero), -1 (falling) or 0. Changes the
+  /// mode, and may reset y.
+  virtual void onEvent(double /*t*/, Eigen::VectorXd& /*y*/, const std::vector<int>& /*crossed*/) {}
 };
+
+/// Any first-order system by CVODE (Adams or BDF; std::invalid_argument for a fixed-step
+/// integrator), with its breakpoints and events.
+SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& options);
 
 /// Integrates from y0 at t = 0. Throws std::invalid_argument for bad options or a bad y0.
 SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
