@@ -489,8 +489,8 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
 SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
                           const SimulationOptions& o) {
   if (fixedStep(o.integrator))
-    throw std::invalid_argument(std::string("a first-order system is integrated by CVODE (adams "
-                                            "or bdf), not ") +
+    throw std::invalid_argument(std::string("a first-order system (the spinning station, say) is "
+                                            "integrated by CVODE (adams or bdf), not ") +
                                 toString(o.integrator));
   const std::vector<double> times = outputTimes(o, y0, system.stateSize());
   return integrate(system, y0, times, [&](Recorder& out) { runCvode(system, y0, o, times, out); });
@@ -498,13 +498,8 @@ SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
 
 SimulationResult simulate(ArtificialGravitySystem& system, const Eigen::VectorXd& y0,
                           const SimulationOptions& o) {
-  if (fixedStep(o.integrator))
-    throw std::invalid_argument(std::string("the spinning station is integrated by CVODE "
-                                            "(adams or bdf), not ") +
-                                toString(o.integrator));
-  const std::vector<double> times = outputTimes(o, y0, system.stateSize());
   SpinningOde ode(system);
-  return integrate(ode, y0, times, [&](Recorder& out) { runCvode(ode, y0, o, times, out); });
+  return simulate(static_cast<FirstOrderSystem&>(ode), y0, o);
 }
 
 } // namespace flexdyn::solve
