@@ -17,6 +17,7 @@
 #include "tests/solve/AllocationCounter.hpp" // evaluation must not allocate
 
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <numbers>
 
@@ -32,6 +33,13 @@ constexpr double kA = kTorque / kInertia;
 constexpr double kK1 = 1.5, kK2 = 0.5;
 constexpr double kDeadband = 0.5 * kDeg;
 constexpr double kTimeTol = 1e-9; // s
+
+// A measured number for the test's XML record (--gtest_output=xml).
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.12g", v);
+  return b;
+}
 
 // Rigid single axis about x: z = (theta, omega); inputs (error = -theta, omega).
 struct RigidAxis {
@@ -151,6 +159,7 @@ TEST(ReactionJetControl, Figure46FirstFiringAndHysteresisLimitCycle) {
   ASSERT_GE(run.switches.size(), 40u);
   EXPECT_EQ(run.switches[0].firing, 1); // 0.75 deg > 0.5 deg: firing from t = 0
   EXPECT_EQ(run.switches[1].firing, 0);
+  ::testing::Test::RecordProperty("first_firing", sci(run.switches[1].t) + " vs " + sci(t1));
   EXPECT_NEAR(run.switches[1].t, t1, kTimeTol);
 
   // The cycle attracts with the factor (K2 v / a - 1) / (K2 v / a + 1) = -0.35 per firing;
@@ -165,6 +174,11 @@ TEST(ReactionJetControl, Figure46FirstFiringAndHysteresisLimitCycle) {
   ASSERT_EQ(s[k].firing, 1);
   EXPECT_NEAR(s[k + 1].t - s[k].t, firing, kTimeTol);
   EXPECT_NEAR(s[k + 2].t - s[k + 1].t, coast, kTimeTol);
+  ::testing::Test::RecordProperty("period",
+                                  sci(s[k + 4].t - s[k].t) + " vs " + sci(2 * (firing + coast)));
+  ::testing::Test::RecordProperty("amplitude_deg",
+                                  sci((-s[k].theta + s[k].omega * s[k].omega / (2 * kA)) / kDeg) +
+                                      " vs " + sci(amplitude / kDeg));
   EXPECT_NEAR(s[k + 4].t - s[k].t, 2 * (firing + coast), kTimeTol);
   // The peak of the firing's parabola: eps + eps'^2 / (2 a), eps = -theta, eps' = -omega.
   EXPECT_NEAR(-s[k].theta + s[k].omega * s[k].omega / (2 * kA), amplitude, 1e-12);
@@ -228,6 +242,9 @@ TEST(ReactionJetControl, MinimumImpulseLimitCycle) {
     const double peak = s[i].firing * -s[i].theta + s[i].omega * s[i].omega / (2 * kA);
     EXPECT_NEAR(peak, amplitude, 1e-12);
   }
+  ::testing::Test::RecordProperty("min_impulse_period", sci(s[5].t - s[1].t) + " vs " +
+                                                            sci(2 * (tauMin + coast)) +
+                                                            ", amplitude " + sci(amplitude / kDeg));
   EXPECT_NEAR(s[5].t - s[1].t, 2 * (tauMin + coast), kTimeTol);
   // The off-line crossing inside each minimum on-time was located and ignored.
   EXPECT_GT(run.events.size(), s.size() - 1);
