@@ -6,8 +6,8 @@
 //
 // Channel i (axis x, y or z), input theta_i = attitude error (command - attitude, rad):
 //   lead-lag   y_i = (1 + tau_lead s) / (1 + tau_lag s) theta_i, realised as
-//              w_i' = (theta_i - w_i) / tau_lag,  y_i = r theta_i + (1 - r) w_i,  r = tau_lead /
-//              tau_lag
+//              w_i' = (theta_i - w_i) / tau_lag,  y_i = r theta_i + (1 - r) w_i,
+//              r = tau_lead / tau_lag
 //   command    c_i = K I_ii y_i                                             (K in 1/s^2)
 //   limiter    T_i = c_i while |c_i| <= T_max, +-T_max beyond (a mode per channel); switching
 //              function g_i = |c_i| - T_max (saturation on rising, off falling), so T_i is

@@ -6,8 +6,8 @@
 //   lead-lag ramp theta = alpha t:  c(t) = K I alpha (t + (r - 1) tau_lag (1 - e^(-t / tau_lag)));
 //   CMG loop step:  T_g(t) = T_c (1 - e^(-s t) (cos w_d t + (s / w_d) sin w_d t)),
 //     s = zeta w_n, w_d = w_n sqrt(1 - zeta^2), and H(t) - H0 = -integral T_g =
-//     -T_c (t - 2 zeta / w_n + e^(-s t) ((2 zeta / w_n) cos w_d t + ((2 zeta^2 - 1) / w_d) sin w_d
-//     t));
+//     -T_c (t - 2 zeta / w_n
+//           + e^(-s t) ((2 zeta / w_n) cos w_d t + ((2 zeta^2 - 1) / w_d) sin w_d t));
 //   a rigid axis in the linear regime: x(t) = V exp(Lambda t) V^-1 x(0), from the closed-loop
 //     state matrix's eigen-decomposition.
 #include "control/SimplifiedCmg.hpp"
