@@ -8,6 +8,7 @@
 // saturation events fall where the exact solution of each mode crosses the limit.
 #include "control/ContinuousArrayDrive.hpp"
 
+#include "tests/control/ExpectRejected.hpp"
 #include "tests/control/HybridIntegrator.hpp"
 #include "tests/solve/AllocationCounter.hpp"
 
@@ -254,15 +255,8 @@ TEST(ContinuousArrayDrive, TorqueLimitEventsFallOnTheExactCrossings) {
 
 TEST(ContinuousArrayDrive, RejectsBadParametersByName) {
   const auto expectBad = [](void (*spoil)(ContinuousDriveParameters&), const char* name) {
-    ContinuousDriveParameters p = drive();
-    spoil(p);
-    try {
-      ContinuousArrayDrive block(p);
-      ADD_FAILURE() << name << " accepted";
-    } catch (const ContinuousArrayDriveError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string(name) + " ="), std::string::npos)
-          << e.what();
-    }
+    flexdyn::test::expectRejected<ContinuousArrayDrive, ContinuousArrayDriveError>(drive(), spoil,
+                                                                                   name);
   };
   expectBad([](ContinuousDriveParameters& p) { p.A = 0; }, "A");
   expectBad([](ContinuousDriveParameters& p) { p.K_B = -1; }, "K_B");

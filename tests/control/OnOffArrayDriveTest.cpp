@@ -9,6 +9,7 @@
 // work) against the kinetic energy.
 #include "control/OnOffArrayDrive.hpp"
 
+#include "tests/control/ExpectRejected.hpp"
 #include "tests/control/HybridIntegrator.hpp"
 #include "tests/solve/AllocationCounter.hpp"
 
@@ -218,15 +219,7 @@ TEST(OnOffArrayDrive, LaggedMotorBreaksLooseWhenItsTorqueReachesTheFriction) {
 
 TEST(OnOffArrayDrive, RejectsBadParametersByName) {
   const auto expectBad = [](void (*spoil)(OnOffDriveParameters&), const char* name) {
-    OnOffDriveParameters p = drive();
-    spoil(p);
-    try {
-      OnOffArrayDrive block(p);
-      ADD_FAILURE() << name << " accepted";
-    } catch (const OnOffArrayDriveError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string(name) + " ="), std::string::npos)
-          << e.what();
-    }
+    flexdyn::test::expectRejected<OnOffArrayDrive, OnOffArrayDriveError>(drive(), spoil, name);
   };
   expectBad([](OnOffDriveParameters& p) { p.K_M = 0; }, "K_M");
   expectBad([](OnOffDriveParameters& p) { p.K_F = -1; }, "K_F");
