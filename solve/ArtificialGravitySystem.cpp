@@ -85,8 +85,9 @@ void ArtificialGravitySystem::modalTerms(const Part& p, const Eigen::MatrixXcd& 
   const Eigen::MatrixXcd wG = p.w.asDiagonal() * p.GammaD, wS = p.w.asDiagonal() * p.GammaS;
   l.Lambda = 2 * (mu * wG).real();
   l.Lsig = 2 * (mu * wS).real();
-  // Modal acceleration load per [Z1; Z2]: -sum 2 Re((-w^2 mu + i w gamma + kappa) Y) with the
-  // damping's -g w^2 mu Z2 (from Y' = i w Y + i g w Z2 - i c).
+  // Modal acceleration load per [Z1; Z2]: sum 2 Re((a - (-w^2 mu + i w gamma + kappa)) Y) with
+  // a = [0; arm] the steady force's moment about the displacements, and the damping's
+  // -g w^2 mu Z2 (from Y' = i w Y + i g w Z2 - i c).
   l.WZ.resize(6, 2 * p.N);
   l.RZ.resize(6, 2 * p.N);
   for (Index k = 0; k < p.N; ++k) {

@@ -15,9 +15,11 @@
 // and each pair obeys (eq. 22-23, c_k = x_k^H L)
 //   Z1' = w Z2 + Im c,   Z2' = -w Z1 - g w Z2 + Re c.
 // Its load on the station (modal acceleration, Figure 5: minus the inertial force of its points)
-//   W = -M_rr alpha - D^T M D_Sigma sigma_tot - D^T (M q'' + G q' + K_c q),
+//   W = -M_rr alpha - D^T M D_Sigma sigma_tot - D^T (M q'' + G q' + K_c q) + [0; sum q x f_s],
 // with q, q', q'' from the modal expansion (q'' = sum 2 Re(i w x Y'), which carries the direct
-// term sum 2 w Re(x x^H) L: the appendage's inertia that the retained pairs make flexible).
+// term sum 2 w Re(x x^H) L: the appendage's inertia that the retained pairs make flexible), and
+// f_s = f_c - K_c u_s the steady centrifugal force of each point: its moment about the
+// displacements, first order in q (the clamp reaction carries it through K_G).
 // Every term is linear in the rigid accelerations u' = [a_o; omega'] (S axes), so
 //   (M_station + sum E_J^T (M_rr - Lambda_J) E_J) u' = forces,
 // Lambda_J = 2 Re(Gamma^H diag(w) Gamma), Gamma = X^H M D: a constant matrix, factorised once.
