@@ -270,6 +270,18 @@ TEST_F(SpinningSimulate, KeysTheSpinningStationDoesNotTakeAreNamed) {
                 "spin\\.initial_rate_perturbation: ");
 }
 
+TEST_F(SpinningSimulate, ComplexModesWithoutTheSteadyForceAreRefusedByName) {
+  // A database from before the steady force was stored (the dataset removed from a copy).
+  fs::copy_file(dir_ / "eq40.h5", dir_ / "old.h5", fs::copy_options::overwrite_existing);
+  const hid_t f = H5Fopen((dir_ / "old.h5").string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_GE(H5Ldelete(f, "/components/mass/complex_modes/interface/steady_force", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  expectFailure(variant("old.toml", "\"eq40.h5\"", "\"old.h5\""),
+                "appendage\\[1\\]\\.component: component mass in .*old.h5: its complex modes lack "
+                "the steady force");
+}
+
 TEST_F(SpinningSimulate, SectionLoadAtTheRootIsTheInterfaceLoad) {
   // A cut at the interface grid with the mass's grid outboard: by modal acceleration the same sum
   // of inertial forces as the interface load (appendage and station axes coincide here); by modal
