@@ -8,9 +8,9 @@
 // saturation events fall where the exact solution of each mode crosses the limit.
 #include "control/ContinuousArrayDrive.hpp"
 
+#include "tests/control/BlockAllocations.hpp"
 #include "tests/control/ExpectRejected.hpp"
 #include "tests/control/HybridIntegrator.hpp"
-#include "tests/solve/AllocationCounter.hpp"
 
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -39,37 +39,22 @@ ContinuousDriveParameters drive() {
   return p;
 }
 
-// The block and the rigid array, y = (theta, theta_dot, e_f, m); theta_c = c0 + c1 t.
-struct RigidArrayLoop {
-  ContinuousArrayDrive& block;
+// The rigid array, y = (theta, theta_dot) before the block's (e_f, m); theta_c = c0 + c1 t.
+struct RigidArray {
   double c0 = 0, c1 = 0;
 
-  int size() const { return 4; }
-  int switchCount() const { return block.switchCount(); }
-  void inputs(double t, const double* y, double* u) const {
+  int size() const { return 2; }
+  void sensors(double t, const double* y, double* u) const {
     u[0] = c0 + c1 * t;
     u[1] = y[0];
     u[2] = y[1];
   }
-  void derivatives(double t, const double* y, double* ydot) const {
-    double u[3], out[3];
-    inputs(t, y, u);
-    block.outputs(t, y + 2, u, out);
+  void derivatives(double, const double* y, const double* out, double* ydot) const {
     ydot[0] = y[1];
     ydot[1] = out[ContinuousArrayDrive::ArrayTorque] / kInertia;
-    block.derivatives(t, y + 2, u, ydot + 2);
-  }
-  void switching(double t, const double* y, double* g) const {
-    double u[3];
-    inputs(t, y, u);
-    block.switching(t, y + 2, u, g);
-  }
-  void onEvent(double t, double* y, const std::vector<int>& crossed) {
-    double u[3];
-    inputs(t, y, u);
-    block.onEvent(t, y + 2, u, crossed);
   }
 };
+using RigidArrayLoop = flexdyn::test::ClosedLoop<RigidArray>;
 
 // A_cl of the linear loop, from Figure 7's equations; `saturated`: the torque row held
 // constant (its value enters through the forcing).
@@ -116,7 +101,8 @@ template <class Solution> double exactCrossing(Solution&& z, double level, doubl
 
 TEST(ContinuousArrayDrive, StepResponseIsTheMatrixExponential) {
   ContinuousArrayDrive block(drive());
-  RigidArrayLoop loop{block, 0.1, 0};
+  const RigidArray array{0.1, 0};
+  RigidArrayLoop loop(array, block);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(4);
   const double rest[3] = {0, 0, 0};
   block.initialize(0, rest, y.data() + 2); // at rest, then the command steps to 0.1 rad
@@ -147,7 +133,8 @@ TEST(ContinuousArrayDrive, RampLeavesTheVelocityError) {
   // theta_c = omega_c t (sun tracking at the orbital rate): e -> K_B omega_c / A.
   const double omega = 1.1e-3;
   ContinuousArrayDrive block(drive());
-  RigidArrayLoop loop{block, 0, omega};
+  const RigidArray array{0, omega};
+  RigidArrayLoop loop(array, block);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(4);
   const double rest[3] = {0, 0, 0};
   block.initialize(0, rest, y.data() + 2);
@@ -165,7 +152,8 @@ TEST(ContinuousArrayDrive, RampLeavesTheVelocityError) {
 TEST(ContinuousArrayDrive, EigenvaluesAreTheCharacteristicRoots) {
   const ContinuousDriveParameters p = drive();
   ContinuousArrayDrive block(p);
-  RigidArrayLoop loop{block, 0, 0};
+  const RigidArray array{0, 0};
+  RigidArrayLoop loop(array, block);
   // The loop's Jacobian by central differences (exact but for round-off: the loop is linear).
   Eigen::Matrix4d jac;
   for (int j = 0; j < 4; ++j) {
@@ -205,7 +193,8 @@ TEST(ContinuousArrayDrive, TorqueLimitEventsFallOnTheExactCrossings) {
   ContinuousDriveParameters p = drive();
   p.torqueLimit = 20; // N m: a 0.5 rad step asks for more
   ContinuousArrayDrive block(p);
-  RigidArrayLoop loop{block, 0.5, 0};
+  const RigidArray array{0.5, 0};
+  RigidArrayLoop loop(array, block);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(4);
   const double rest[3] = {0, 0, 0};
   block.initialize(0, rest, y.data() + 2);
@@ -227,9 +216,7 @@ TEST(ContinuousArrayDrive, TorqueLimitEventsFallOnTheExactCrossings) {
   const auto events = flexdyn::test::integrateHybrid(
       loop, 0, y, 40, 0.001, [&](double t, const Eigen::VectorXd& yy) {
         if (block.saturation() != ContinuousArrayDrive::Saturation::High) return;
-        double u[3], out[3];
-        loop.inputs(t, yy.data(), u);
-        block.outputs(t, yy.data() + 2, u, out);
+        const Eigen::VectorXd out = loop.outputs(t, yy);
         EXPECT_EQ(out[ContinuousArrayDrive::ArrayTorque], p.torqueLimit);
         EXPECT_EQ(out[ContinuousArrayDrive::MotorTorque], p.torqueLimit / p.K_G);
         worst = std::max(worst, (yy.head<4>() - z2(t)).cwiseAbs().maxCoeff());
@@ -275,11 +262,7 @@ TEST(ContinuousArrayDrive, EvaluationsAllocateNothing) {
   const double u[3] = {0.2, 0.1, 0.01};
   double x[2], xdot[2], y[3], g[2];
   block.initialize(0, u, x);
-  const long before = flexdyn::test::allocationCount();
-  block.derivatives(0, x, u, xdot);
-  block.outputs(0, x, u, y);
-  block.switching(0, x, u, g);
-  EXPECT_EQ(flexdyn::test::allocationCount(), before);
+  EXPECT_EQ(flexdyn::test::evaluationAllocations(block, 0, x, u, xdot, y, g), 0);
   EXPECT_EQ(block.stateNames().size(), 2u);
   EXPECT_EQ(block.outputNames().size(), 3u);
 }

@@ -9,9 +9,9 @@
 // work) against the kinetic energy.
 #include "control/OnOffArrayDrive.hpp"
 
+#include "tests/control/BlockAllocations.hpp"
 #include "tests/control/ExpectRejected.hpp"
 #include "tests/control/HybridIntegrator.hpp"
-#include "tests/solve/AllocationCounter.hpp"
 
 #include <gtest/gtest.h>
 
@@ -235,11 +235,7 @@ TEST(OnOffArrayDrive, EvaluationsAllocateNothing) {
   const double u[4] = {0.3, 0, 0, 0};
   double x[1], xdot[1], y[4], g[2];
   block.initialize(0, u, x);
-  const long before = flexdyn::test::allocationCount();
-  block.derivatives(0, x, u, xdot);
-  block.outputs(0, x, u, y);
-  block.switching(0, x, u, g);
-  EXPECT_EQ(flexdyn::test::allocationCount(), before);
+  EXPECT_EQ(flexdyn::test::evaluationAllocations(block, 0, x, u, xdot, y, g), 0);
   EXPECT_EQ(block.stateNames().size(), 1u);
   EXPECT_EQ(block.outputNames().size(), 4u);
 }

@@ -13,8 +13,8 @@
 // each way (6000 ft lbf); the report gives no inertia, so I = 1e7 slug ft^2 (ours), K1 = 1.5 s,
 // K2 = 0.5 1/s, h = 0.1 deg.
 #include "control/ReactionJetControl.hpp"
+#include "tests/control/BlockAllocations.hpp" // evaluation must not allocate
 #include "tests/control/HybridIntegrator.hpp"
-#include "tests/solve/AllocationCounter.hpp" // evaluation must not allocate
 
 #include <cmath>
 #include <cstdio>
@@ -140,12 +140,8 @@ TEST(ReactionJetControl, SignalsNamesAndSigns) {
   double x[4] = {1, 1, 1, 1}, y[6], xdot[4];
   EXPECT_DOUBLE_EQ(jets.equivalentError(0, u), 0.06);
   jets.initialize(0, u, x);
-  const long before = test::allocationCount();
-  jets.outputs(0, x, u, y);
-  jets.derivatives(0, x, u, xdot);
   double g[6];
-  jets.switching(0, x, u, g);
-  EXPECT_EQ(test::allocationCount(), before);
+  EXPECT_EQ(test::evaluationAllocations(jets, 0, x, u, xdot, y, g), 0);
   EXPECT_EQ((std::vector<double>(y, y + 6)), (std::vector<double>{0, 1, 0, 1, 1, -1}));
   EXPECT_EQ((std::vector<double>(xdot, xdot + 4)), (std::vector<double>{0, 5, 0, 7}));
   EXPECT_EQ((std::vector<double>(x, x + 4)), (std::vector<double>(4, 0)));

@@ -11,8 +11,8 @@
 //   a rigid axis in the linear regime: x(t) = V exp(Lambda t) V^-1 x(0), from the closed-loop
 //     state matrix's eigen-decomposition.
 #include "control/SimplifiedCmg.hpp"
+#include "tests/control/BlockAllocations.hpp" // evaluation must not allocate
 #include "tests/control/HybridIntegrator.hpp"
-#include "tests/solve/AllocationCounter.hpp" // evaluation must not allocate
 
 #include <cmath>
 #include <cstdio>
@@ -119,11 +119,7 @@ TEST(SimplifiedCmg, SignalsAndNames) {
   x[2] = 50;                    // T_g,z
   x[4] = -20;                   // T_g,x
   x[6] = 1, x[7] = 2, x[8] = 3; // H
-  const long before = test::allocationCount();
-  cmg.outputs(0, x, u, y);
-  cmg.derivatives(0, x, u, xdot);
-  cmg.switching(0, x, u, g);
-  EXPECT_EQ(test::allocationCount(), before);
+  EXPECT_EQ(test::evaluationAllocations(cmg, 0, x, u, xdot, y, g), 0);
   EXPECT_EQ(cmg.saturation(0), 0);
   EXPECT_EQ(cmg.saturation(1), 1);
   EXPECT_NEAR(y[3], 300, 1e-9);
