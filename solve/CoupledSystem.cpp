@@ -258,24 +258,13 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   nu_ = offset;
   nq_ = nu_ + 1;
 
+  stationComponent_ = station.component;
   for (StationForce& f : forces) {
     Force F;
-    if (f.grid) {
-      if (!sc)
-        throw CoupledSystemError("force at grid " + std::to_string(*f.grid) +
-                                 ": the station is rigid (give a point)");
-      try {
-        F.h = synth::gridPosition(*sc, *f.grid);
-      } catch (const std::invalid_argument&) {
-        throw CoupledSystemError("force at grid " + std::to_string(*f.grid) +
-                                 ": grid is not in the station");
-      }
-      F.P = gridModeShapes(*sc, *f.grid, station.modes);
-    } else {
-      if (ns_ > 0) throw CoupledSystemError("a force on a flexible station must be at a grid");
-      F.h = f.point;
-      F.P = Eigen::MatrixXd::Zero(6, 0);
-    }
+    if (!f.grid && ns_ > 0) throw CoupledSystemError("a force on a flexible station must be at a grid");
+    const StationPoint at = stationPoint(f.grid, f.point, "force");
+    F.h = at.position;
+    F.P = at.shapes;
     F.spec = std::move(f);
     forces_.push_back(std::move(F));
   }
@@ -294,8 +283,73 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   rhs_ = Eigen::VectorXd::Zero(nu_);
   udS_ = Eigen::VectorXd::Zero(nu_);
   rows3_ = Eigen::MatrixXd::Zero(3, nu_);
+  control_ = Eigen::VectorXd::Zero(nu_);
+  holding_ = heldR_ = Eigen::VectorXd::Zero(0);
   C0_.setIdentity();
   lowRank_ = setUpLowRank();
+}
+
+StationPoint CoupledSystem::stationPoint(std::optional<std::int64_t> grid,
+                                         const Eigen::Vector3d& point,
+                                         const std::string& who) const {
+  StationPoint at;
+  if (!grid) {
+    if (ns_ > 0) throw CoupledSystemError(who + ": the station is flexible (give a grid)");
+    at.position = point;
+    at.shapes = Eigen::MatrixXd::Zero(6, 0);
+    return at;
+  }
+  const std::string g = " at grid " + std::to_string(*grid);
+  if (!stationComponent_) throw CoupledSystemError(who + g + ": the station is rigid (give a point)");
+  try {
+    at.position = synth::gridPosition(*stationComponent_, *grid);
+  } catch (const std::invalid_argument&) {
+    throw CoupledSystemError(who + g + ": grid is not in the station");
+  }
+  at.shapes = gridModeShapes(*stationComponent_, *grid, stationModes_);
+  return at;
+}
+
+void CoupledSystem::addWrench(const StationPoint& at, const Eigen::Vector3d& f,
+                              const Eigen::Vector3d& m, Eigen::VectorXd& g) {
+  g.head<3>() += f;
+  g.segment<3>(3) += at.position.cross(f) + m;
+  const Eigen::Index ns = at.shapes.cols();
+  if (ns > 0)
+    g.segment(6, ns).noalias() += at.shapes.topRows<3>().transpose() * f +
+                                  at.shapes.bottomRows<3>().transpose() * m;
+}
+
+void CoupledSystem::holdHinge(std::size_t j, Eigen::Index k, bool held) {
+  const Part& p = parts_.at(j);
+  if (k < 0 || k >= p.nh)
+    throw CoupledSystemError("appendage " + p.name + ": no hinge axis " + std::to_string(k + 1));
+  const Eigen::Index i = p.hU + k;
+  const auto at = std::lower_bound(held_.begin(), held_.end(), i);
+  const bool was = at != held_.end() && *at == i;
+  if (was == held) return;
+  if (held)
+    held_.insert(at, i);
+  else
+    held_.erase(at);
+  const auto m = static_cast<Eigen::Index>(held_.size());
+  heldY_ = Eigen::MatrixXd::Zero(nu_, m);
+  heldA_ = Eigen::MatrixXd::Identity(m, m);
+  holding_ = heldR_ = Eigen::VectorXd::Zero(m);
+  heldE_ = heldU_ = Eigen::VectorXd::Zero(nu_);
+  heldLlt_.reset();
+  if (m > 0) heldLlt_.emplace(heldA_);
+}
+
+bool CoupledSystem::hingeHeld(std::size_t j, Eigen::Index k) const {
+  const Eigen::Index i = parts_.at(j).hU + k;
+  return std::binary_search(held_.begin(), held_.end(), i);
+}
+
+double CoupledSystem::holdingTorque(std::size_t j, Eigen::Index k) const {
+  const Eigen::Index i = parts_.at(j).hU + k;
+  const auto at = std::lower_bound(held_.begin(), held_.end(), i);
+  return at != held_.end() && *at == i ? holding_[at - held_.begin()] : 0.0;
 }
 
 std::string CoupledSystem::speedName(Eigen::Index i) const {
@@ -671,6 +725,7 @@ EvaluationStatus CoupledSystem::evaluate(double t, const double* y) {
       rhs_.segment(6, ns_).noalias() +=
           F.P.topRows(3).transpose().lazyProduct(f) + F.P.bottomRows(3).transpose().lazyProduct(m);
   }
+  rhs_ += control_;
   EvaluationStatus ss = solveAccelerations();
   if (ss != EvaluationStatus::Ok || !spinStiffening_) return ss;
   addAccelerationStiffening(y);
@@ -694,22 +749,49 @@ void CoupledSystem::addAccelerationStiffening(const double* y) {
   }
 }
 
-EvaluationStatus CoupledSystem::solveAccelerations() {
-  for (int a = 0; a < 6; ++a)
-    if (locked_[static_cast<std::size_t>(a)]) rhs_[a] = 0.0;
+EvaluationStatus CoupledSystem::solveMass(const Eigen::VectorXd& r, Eigen::VectorXd& out) {
   if (lowRank_) { // Woodbury: M^-1 r = z - H (I + dQ C)^-1 dQ E z, z = M_c^-1 r
-    udS_.noalias() = McInv_ * rhs_;
+    out.noalias() = McInv_ * r;
     if (nw_ > 0) {
-      applyE(udS_, wv_); // = E udS: its locked speeds are zero
+      applyE(out, wv_); // = E z: its locked speeds are zero
       applyBlocks(wv_, sv_);
       const EvaluationStatus cs = solveCapacitance(sv_, wv_);
       if (cs != EvaluationStatus::Ok) return cs;
-      udS_.noalias() -= H_ * wv_;
+      out.noalias() -= H_ * wv_;
     }
   } else {
-    udS_ = rhs_;
-    llt_->solveInPlace(udS_);
+    out = r;
+    llt_->solveInPlace(out);
   }
+  return EvaluationStatus::Ok;
+}
+
+EvaluationStatus CoupledSystem::solveAccelerations() {
+  for (int a = 0; a < 6; ++a)
+    if (locked_[static_cast<std::size_t>(a)]) rhs_[a] = 0.0;
+  EvaluationStatus st = solveMass(rhs_, udS_);
+  if (st == EvaluationStatus::Ok && !held_.empty()) {
+    // Held hinges: u' = M^-1 (r + E_h lambda) with E_h^T u' = 0, so
+    // lambda = -(E_h^T M^-1 E_h)^-1 E_h^T M^-1 r, the hinges' constraint torques.
+    const auto m = static_cast<Eigen::Index>(held_.size());
+    for (Eigen::Index c = 0; c < m && st == EvaluationStatus::Ok; ++c) {
+      heldE_.setZero();
+      heldE_[held_[static_cast<std::size_t>(c)]] = 1.0;
+      st = solveMass(heldE_, heldU_);
+      heldY_.col(c) = heldU_;
+    }
+    if (st != EvaluationStatus::Ok) return st;
+    for (Eigen::Index a = 0; a < m; ++a) {
+      heldR_[a] = -udS_[held_[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < m; ++b) heldA_(a, b) = heldY_(held_[static_cast<std::size_t>(a)], b);
+    }
+    heldLlt_->compute(heldA_);
+    if (heldLlt_->info() != Eigen::Success) return EvaluationStatus::SingularMass;
+    holding_ = heldR_;
+    heldLlt_->solveInPlace(holding_);
+    udS_.noalias() += heldY_ * holding_;
+  }
+  if (st != EvaluationStatus::Ok) return st;
   if (!udS_.allFinite()) return EvaluationStatus::NonFinite;
   return EvaluationStatus::Ok;
 }
@@ -845,7 +927,9 @@ EvaluationStatus CoupledSystem::snapshot(double t, const Eigen::VectorXd& y, Sna
     }
     Wrench md{p.A * e.head<3>(), p.A * e.tail<3>()};
     Eigen::VectorXd torques(p.nh);
-    for (Eigen::Index k = 0; k < p.nh; ++k) torques[k] = p.torque[static_cast<std::size_t>(k)](t);
+    for (Eigen::Index k = 0; k < p.nh; ++k) // histories, drives and held hinges' constraints
+      torques[k] = p.torque[static_cast<std::size_t>(k)](t) + control_[p.hU + k] +
+                   holdingTorque(static_cast<std::size_t>(&p - parts_.data()), k);
     if (p.nh > 0) { // about the hinge axes the drive carries the moment: its reaction, -T_k
       Eigen::MatrixXd U(3, p.nh);
       for (Eigen::Index k = 0; k < p.nh; ++k) U.col(k) = p.A * p.g.col(k);

@@ -116,6 +116,14 @@ struct Snapshot {
   std::vector<Wrench> forces;                                 // each StationForce at t, S axes
   std::vector<Eigen::VectorXd> hingeTorques;                  // per appendage
   Eigen::Vector3d controlTorque = Eigen::Vector3d::Zero();    // control systems' on the station, S
+  std::vector<Eigen::VectorXd> controlSignals; // per control system (solve/ControlLoop.hpp)
+};
+
+/// Where a sensor or an actuator sits on the station: its position (S) and the retained station
+/// modes' translations (rows 0-2) and rotations (rows 3-5) there (6 x ns; 0 columns if rigid).
+struct StationPoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::MatrixXd shapes;
 };
 
 class CoupledSystem {
@@ -136,6 +144,11 @@ public:
   Eigen::Index hingeOffset(std::size_t j) const { return parts_.at(j).hU; } // in u
   Eigen::Index hingeCount(std::size_t j) const { return parts_.at(j).nh; }
   Eigen::Index modeOffset(std::size_t j) const { return parts_.at(j).mU; } // in u
+  /// Hinge axis k of appendage j (unit, attachment frame) and C_SJ.
+  const Eigen::Vector3d& hingeAxis(std::size_t j, Eigen::Index k) const {
+    return parts_.at(j).axes.at(static_cast<std::size_t>(k));
+  }
+  const Eigen::Matrix3d& appendageOrientation(std::size_t j) const { return parts_.at(j).Csj; }
   Eigen::Index modeCount(std::size_t j) const { return parts_.at(j).n; }
   const std::vector<SectionCut>& cuts(std::size_t j) const { return parts_.at(j).cuts; }
   const std::string& stationName() const { return stationName_; }
@@ -149,6 +162,25 @@ public:
   /// Times at which an applied force or a hinge torque, or its slope, is discontinuous
   /// (ForceHistory::breakpoints), sorted, without repeats.
   std::vector<double> forceBreakpoints() const;
+  /// A station grid (flexible station) or point (rigid station, S) as a StationPoint; `who`
+  /// names the user of it in the CoupledSystemError for an unknown grid or a missing one.
+  StationPoint stationPoint(std::optional<std::int64_t> grid, const Eigen::Vector3d& point,
+                            const std::string& who) const;
+  /// Generalized forces of the control systems, one per speed (v rows in S axes, moments about
+  /// O_S), added to the right-hand side of every evaluation until changed; zero at first.
+  Eigen::VectorXd& controlForce() { return control_; }
+  /// Adds a force f and a moment m (S axes) acting at `at` to the generalized forces g:
+  /// f, h x f + m, Phi_t^T f + Phi_r^T m.
+  static void addWrench(const StationPoint& at, const Eigen::Vector3d& f, const Eigen::Vector3d& m,
+                        Eigen::VectorXd& g);
+  /// Holds hinge k of appendage j at rest relative to the station by a constraint (theta_k'' = 0
+  /// by a Lagrange multiplier: the held torque), or releases it. Its speed should be zero when
+  /// held. Allocates: call at mode changes, not in evaluations.
+  void holdHinge(std::size_t j, Eigen::Index k, bool held);
+  bool hingeHeld(std::size_t j, Eigen::Index k) const;
+  /// The constraint torque on held hinge k of appendage j at the last evaluation (on the
+  /// appendage, in the sense of theta); 0 if it is not held.
+  double holdingTorque(std::size_t j, Eigen::Index k) const;
   /// Rigid speeds held at zero (the station's rigid_dofs / planar mask), 0..5.
   bool rigidLocked(int axis) const { return locked_[static_cast<std::size_t>(axis)]; }
 
@@ -270,8 +302,11 @@ private:
   void massAt(const double* y);
   /// u_S' for (t, y) into udS_.
   EvaluationStatus evaluate(double t, const double* y);
-  /// udS_ = M^-1 rhs_ (locked rows of rhs_ zeroed first), by Woodbury or the direct factor.
+  /// udS_ = M^-1 rhs_ (locked rows of rhs_ zeroed first), by Woodbury or the direct factor, then
+  /// the held hinges' constraint torques added so that their accelerations are zero.
   EvaluationStatus solveAccelerations();
+  /// out = M^-1 r (r's locked rows zero) by Woodbury or the direct factor.
+  EvaluationStatus solveMass(const Eigen::VectorXd& r, Eigen::VectorXd& out);
   /// The acceleration part of the spin stiffening, -sum_{p<6} lambda_p K_hat_p xi, into rhs_
   /// from the accelerations udS_ of the first solve (y: the state).
   void addAccelerationStiffening(const double* y);
@@ -321,6 +356,13 @@ private:
   Eigen::VectorXd wv_, sv_, capT_, capR_;
   Eigen::VectorXd uS_, rhs_, udS_;
   Eigen::MatrixXd rows3_; // 3 x nu (massMatrix's axis change)
+  std::shared_ptr<const synth::ComponentModes> stationComponent_;
+  Eigen::VectorXd control_;        // control systems' generalized forces
+  std::vector<Eigen::Index> held_; // held hinge speeds, ascending
+  Eigen::VectorXd holding_;        // their constraint torques
+  Eigen::MatrixXd heldY_, heldA_;  // M^-1 e_h (nu x m), E_h^T M^-1 E_h (m x m)
+  Eigen::VectorXd heldR_, heldE_, heldU_; // work: -E_h^T M^-1 r, e_h, M^-1 e_h
+  std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>> heldLlt_; // factors heldA_
   Eigen::Matrix3d C0_;
 };
 

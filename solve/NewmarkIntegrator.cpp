@@ -34,22 +34,52 @@ NewmarkIntegrator::NewmarkIntegrator(CoupledSystem& system, double rtol, double 
   k_ = system.speedStiffness();
   d_ = system.speedDamping();
   const Eigen::Index n = system.stateSize();
-  y_ = yd_ = yNew_ = ydNew_ = Eigen::VectorXd::Zero(n);
+  y_ = yd_ = yNew_ = ydNew_ = yMark_ = ydMark_ = Eigen::VectorXd::Zero(n);
+  accMark_ = Eigen::VectorXd::Zero(nu_);
   u_ = g_ = du_ = acc_ = c_ = p0_ = Eigen::VectorXd::Zero(nu_);
   M_ = P_ = SK_ = Eigen::MatrixXd::Zero(nu_, nu_);
   S_ = Eigen::MatrixXd::Identity(nu_, nu_);
   llt_.emplace(S_);
 }
 
+NewmarkIntegrator::NewmarkIntegrator(ControlLoop& loop, double rtol, double atol,
+                                     int massUpdateSteps, double rhoInfinity)
+    : NewmarkIntegrator(loop.structure(), rtol, atol, massUpdateSteps, rhoInfinity) {
+  loop_ = &loop;
+  nx_ = loop.stateSize() - loop.structureSize();
+  const Eigen::Index n = loop.stateSize();
+  y_ = yd_ = yNew_ = ydNew_ = yMark_ = ydMark_ = Eigen::VectorXd::Zero(n);
+  J_ = Px_ = Eigen::MatrixXd::Identity(nx_, nx_);
+  gx_ = dx_ = Eigen::VectorXd::Zero(nx_);
+}
+
+EvaluationStatus NewmarkIntegrator::evaluate(double t, const double* y, double* yd) {
+  return loop_ ? loop_->derivatives(t, y, yd) : sys_.derivatives(t, y, yd);
+}
+
+void NewmarkIntegrator::mark() {
+  tMark_ = t_;
+  yMark_ = y_;
+  ydMark_ = yd_;
+  accMark_ = acc_;
+}
+
+void NewmarkIntegrator::rewind() {
+  t_ = tMark_;
+  y_ = yMark_;
+  yd_ = ydMark_;
+  acc_ = accMark_;
+}
+
 EvaluationStatus NewmarkIntegrator::start(double t, const Eigen::VectorXd& y) {
-  if (y.size() != sys_.stateSize()) throw std::invalid_argument("Newmark: state size");
+  if (y.size() != y_.size()) throw std::invalid_argument("Newmark: state size");
   sys_.freezeMass(false);
   t_ = t;
   y_ = y;
   matrixValid_ = false;
   ++stats_.evaluations;
-  const EvaluationStatus st = sys_.derivatives(t, y_.data(), yd_.data());
-  acc_ = yd_.tail(nu_); // a_0 = u'_0
+  const EvaluationStatus st = evaluate(t, y_.data(), yd_.data());
+  acc_ = yd_.segment(nq_, nu_); // a_0 = u'_0
   return st;
 }
 
@@ -92,18 +122,24 @@ bool NewmarkIntegrator::updateMatrix(double h) {
   llt_->solveInPlace(P_);
   SK_ = k_.asDiagonal();
   llt_->solveInPlace(SK_);
+  if (nx_ > 0) { // the controllers' trapezoidal rule: (I - h/2 J)^-1
+    loop_->stateJacobian(t_ + h, yNew_.data(), J_);
+    Px_ = (Eigen::MatrixXd::Identity(nx_, nx_) - (0.5 * h) * J_).inverse();
+    if (!Px_.allFinite()) return false;
+  }
   hMatrix_ = h;
   matrixValid_ = true;
   return true;
 }
 
-double NewmarkIntegrator::weightedNorm(const Eigen::VectorXd& du) const {
+double NewmarkIntegrator::weightedNorm(const Eigen::Ref<const Eigen::VectorXd>& d,
+                                       const Eigen::Ref<const Eigen::VectorXd>& v) const {
   double s = 0;
-  for (Eigen::Index i = 0; i < nu_; ++i) {
-    const double w = du[i] / (rtol_ * std::abs(u_[i]) + atol_);
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    const double w = d[i] / (rtol_ * std::abs(v[i]) + atol_);
     s += w * w;
   }
-  return std::sqrt(s / static_cast<double>(std::max<Eigen::Index>(nu_, 1)));
+  return std::sqrt(s / static_cast<double>(std::max<Eigen::Index>(d.size(), 1)));
 }
 
 StepStatus NewmarkIntegrator::advance(double tEnd, double maxStep, std::optional<double> jump) {
@@ -126,8 +162,8 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   // The left limit at a jump: the steps are f = F for t >= T0, so the previous double sees f(T0-).
   const double tEval = jump ? std::nextafter(std::min(*jump, tEnd), -HUGE_VAL) : tEnd;
   if (massUpdateSteps_ > 0) sys_.freezeMass(stats_.steps % massUpdateSteps_ != 0);
-  const auto un = y_.tail(nu_);
-  const auto vn = yd_.tail(nu_); // u'_n, and acc_ = a_n
+  const auto un = y_.segment(nq_, nu_);
+  const auto vn = yd_.segment(nq_, nu_); // u'_n, and acc_ = a_n
   // G(u) = u - c - kappa u'(q(u), u) = 0 from (1 - am) a_n+1 + am a_n = (1 - af) u'_n+1 + af u'_n
   // and u_n+1 = u_n + h (1 - gamma) a_n + h gamma a_n+1 (trapezoidal: c = u_n + h/2 u'_n).
   const double w = h * gamma_ / (1.0 - alphaM_), kappa = w * (1.0 - alphaF_);
@@ -136,8 +172,9 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   p0_ = (h * (1.0 - beta_ / gamma_)) * un + (h * h * (0.5 - beta_ / gamma_)) * acc_;
   bool refreshed = false;
   if (!matrixValid_ || std::abs(h - hMatrix_) > 1e-9 * h) { // h: print intervals round it
-    yNew_.tail(nu_) = un + h * vn;
+    yNew_.segment(nq_, nu_) = un + h * vn;
     positions();
+    if (nx_ > 0) yNew_.tail(nx_) = y_.tail(nx_) + h * yd_.tail(nx_);
     if (!updateMatrix(h)) return StepStatus::SingularMass;
     refreshed = true;
   }
@@ -149,37 +186,46 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   g_ = (h * (1.0 - gamma_) - w * alphaM_) * acc_ + w * vn;
   u_.noalias() = P_ * g_;
   u_ += un - (kappa * h) * du_;
+  if (nx_ > 0) yNew_.tail(nx_) = y_.tail(nx_) + h * yd_.tail(nx_); // explicit Euler predictor
   double previous = 0;
   for (int it = 0; it < maxIterations; ++it) {
-    yNew_.tail(nu_) = u_;
+    yNew_.segment(nq_, nu_) = u_;
     positions();
     ++stats_.evaluations;
     ++stats_.iterations;
-    const EvaluationStatus st = sys_.derivatives(tEval, yNew_.data(), ydNew_.data());
+    const EvaluationStatus st = evaluate(tEval, yNew_.data(), ydNew_.data());
     if (st != EvaluationStatus::Ok) return statusOf(st);
-    g_ = u_ - c_ - kappa * ydNew_.tail(nu_);
+    g_ = u_ - c_ - kappa * ydNew_.segment(nq_, nu_);
     du_.noalias() = -P_ * g_;
     if (!du_.allFinite()) return StepStatus::NonFinite;
-    const double norm = weightedNorm(du_); // +inf for tolerances below round-off: no convergence
+    double norm = weightedNorm(du_, u_); // +inf for tolerances below round-off: no convergence
+    if (nx_ > 0) { // G_x = x - x_n - h/2 (x'_n + x'), dx = -(I - h/2 J)^-1 G_x
+      gx_ = yNew_.tail(nx_) - y_.tail(nx_) - (0.5 * h) * (yd_.tail(nx_) + ydNew_.tail(nx_));
+      dx_.noalias() = -Px_ * gx_;
+      if (!dx_.allFinite()) return StepStatus::NonFinite;
+      norm = std::max(norm, weightedNorm(dx_, yNew_.tail(nx_)));
+    }
     if (norm <= newtonTolerance) {
       // Accept u + du with the a just evaluated: the trapezoidal relation is then left with
       // (I - P) g = S^-1 (h/2 D + h^2/4 K) g, zero on the rigid and hinge speeds and
       // (h omega)^2 / 4 of g on a resolved mode, so Newton errors do not build up over the run.
       u_ += du_;
-      yNew_.tail(nu_) = u_;
+      yNew_.segment(nq_, nu_) = u_;
       positions();
+      if (nx_ > 0) yNew_.tail(nx_) += dx_;
       // a_n+1 from the evaluated u'_n+1 (trapezoidal: a_n+1 = u'_n+1).
-      acc_ = ((1.0 - alphaF_) * ydNew_.tail(nu_) + alphaF_ * vn - alphaM_ * acc_) / (1.0 - alphaM_);
+      acc_ = ((1.0 - alphaF_) * ydNew_.segment(nq_, nu_) + alphaF_ * vn - alphaM_ * acc_) /
+             (1.0 - alphaM_);
       y_.swap(yNew_);
       yd_.swap(ydNew_);
       t_ = tEnd;
       ++stats_.steps;
       if (jump) { // the next step starts from the forces after the jump; a jumps with u'
         ++stats_.evaluations;
-        acc_ -= yd_.tail(nu_);
-        const EvaluationStatus sj = sys_.derivatives(std::max(*jump, tEnd), y_.data(), yd_.data());
+        acc_ -= yd_.segment(nq_, nu_);
+        const EvaluationStatus sj = evaluate(std::max(*jump, tEnd), y_.data(), yd_.data());
         if (sj != EvaluationStatus::Ok) return statusOf(sj);
-        acc_ += yd_.tail(nu_);
+        acc_ += yd_.segment(nq_, nu_);
       }
       // A matrix gone stale (the configuration has moved on) shows as slower contraction.
       if (it >= 2 || (it == 1 && norm > 0.02 * previous)) matrixValid_ = false;
@@ -189,9 +235,11 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
       if (!updateMatrix(h)) return StepStatus::SingularMass;
       refreshed = true;
       du_.noalias() = -P_ * g_;
+      if (nx_ > 0) dx_.noalias() = -Px_ * gx_;
     }
     previous = norm;
     u_ += du_;
+    if (nx_ > 0) yNew_.tail(nx_) += dx_;
   }
   matrixValid_ = false;
   return StepStatus::NotConverged;

@@ -27,7 +27,15 @@
 // weighted RMS of du (weights 1 / (rtol |u| + atol)) is at most 1; u + du is accepted with the u'
 // just evaluated. Steps of the applied forces (ForceHistory::jumps) should fall on step ends
 // (stepTo's jump). No heap allocation per step.
+//
+// With a control loop (solve/ControlLoop.hpp) the controllers' states x follow the trapezoidal
+// rule, x_n+1 = x_n + h/2 (x'_n + x'_n+1), also under generalized-alpha (second order and
+// A-stable; the blocks' dynamics are first order, with nothing to damp), solved in the same
+// iteration by dx = -(I - h/2 J)^-1 G_x, J the blocks' own Jacobian (ControlLoop::
+// stateJacobian) at the matrix's configuration. Switching events are the caller's: mark() and
+// rewind() let it retry a step of another length, and start() begins the new mode.
 
+#include "solve/ControlLoop.hpp"
 #include "solve/CoupledSystem.hpp"
 
 #include <Eigen/Dense>
@@ -48,6 +56,9 @@ public:
   /// Throws std::invalid_argument for bad values.
   NewmarkIntegrator(CoupledSystem& system, double rtol, double atol, int massUpdateSteps = 0,
                     double rhoInfinity = 1.0);
+  /// The same for the structure with its control loop (states [y_s; x]).
+  NewmarkIntegrator(ControlLoop& loop, double rtol, double atol, int massUpdateSteps = 0,
+                    double rhoInfinity = 1.0);
   NewmarkIntegrator(const NewmarkIntegrator&) = delete;
   NewmarkIntegrator& operator=(const NewmarkIntegrator&) = delete;
 
@@ -64,6 +75,10 @@ public:
   /// any). Stops at the first step that fails.
   StepStatus advance(double tEnd, double maxStep, std::optional<double> jump = std::nullopt);
 
+  /// Remembers the present state; rewind() returns to it (no heap allocation).
+  void mark();
+  void rewind();
+
   double time() const { return t_; }
   /// Size of the last step taken or tried.
   double stepSize() const { return h_; }
@@ -75,9 +90,19 @@ private:
   void positions();
   /// P = S^-1 M and S^-1 K at yNew_; false if S is not positive definite.
   bool updateMatrix(double h);
-  double weightedNorm(const Eigen::VectorXd& du) const;
+  /// Weighted RMS of the correction d of v (weights 1 / (rtol |v| + atol)).
+  double weightedNorm(const Eigen::Ref<const Eigen::VectorXd>& d,
+                      const Eigen::Ref<const Eigen::VectorXd>& v) const;
+  /// y' at (t, y): the loop's, or the structure's.
+  EvaluationStatus evaluate(double t, const double* y, double* yd);
 
   CoupledSystem& sys_;
+  ControlLoop* loop_ = nullptr;
+  Eigen::Index nx_ = 0;
+  Eigen::MatrixXd J_, Px_;           // controllers: d x'/dx and (I - h/2 J)^-1
+  Eigen::VectorXd gx_, dx_;          // their residual and correction
+  double tMark_ = 0;                 // mark()
+  Eigen::VectorXd yMark_, ydMark_, accMark_;
   double rtol_, atol_;
   int massUpdateSteps_;
   double alphaM_, alphaF_, gamma_, beta_;

@@ -82,6 +82,33 @@ public:
   std::vector<double> breakpoints() const override { return s_.forceBreakpoints(); }
 };
 
+/// The structure with its control loop.
+class ControlledOde final : public FirstOrderSystem {
+public:
+  ControlledOde(ControlLoop& loop, double duration) : l_(loop), duration_(duration) {}
+  Eigen::Index stateSize() const override { return l_.stateSize(); }
+  EvaluationStatus derivatives(double t, const double* y, double* ydot) override {
+    return l_.derivatives(t, y, ydot);
+  }
+  EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) override {
+    return l_.snapshot(t, y, out);
+  }
+  void holdMass(bool hold) override { l_.structure().freezeMass(hold); }
+  std::vector<double> breakpoints() const override { return l_.breakpoints(duration_); }
+  int eventCount() const override { return l_.eventCount(); }
+  EvaluationStatus events(double t, const double* y, double* g) override {
+    return l_.events(t, y, g);
+  }
+  void onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& crossed) override {
+    l_.onEvent(t, y, crossed);
+  }
+  void atBreakpoint(double t, Eigen::VectorXd& y) override { l_.atBreakpoint(t, y); }
+
+private:
+  ControlLoop& l_;
+  double duration_;
+};
+
 /// The spinning station; its snapshot in Snapshot's terms.
 class SpinningOde final : public OdeOf<ArtificialGravitySystem> {
 public:
@@ -310,6 +337,9 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
   const auto restart = [&](sunrealtype t) {
     count();
     ++p;
+    Eigen::VectorXd yb = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n);
+    system.atBreakpoint(t, yb); // a discrete controller's sample
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n) = yb;
     check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
     check(CVodeSetStopTime(cv.mem, segments[p].end), "CVodeSetStopTime");
     ud.from = segments[p].from;
@@ -372,19 +402,126 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
   count();
 }
 
-void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const SimulationOptions& o,
-                const std::vector<double>& times, Recorder& out) {
-  NewmarkIntegrator nm(system, o.rtol, o.atol, o.massUpdateSteps,
-                       o.integrator == IntegratorKind::GeneralizedAlpha ? o.rhoInfinity : 1.0);
+/// Fixed steps of at most `step` to tEnd (the last with the jump, if any), each checked for a
+/// switching event of `loop`. A step across one is retried to end on it (regula falsi with the
+/// Illinois rule on the earliest crossing function, to 1e-10 of the time), the mode changed
+/// there and the integration restarted.
+StepStatus advanceWithEvents(NewmarkIntegrator& nm, ControlLoop* loop, double tEnd, double step,
+                             std::optional<double> jump, std::vector<SimulationEvent>& events) {
+  if (!loop || loop->eventCount() == 0) return nm.advance(tEnd, step, jump);
+  const auto ng = static_cast<std::size_t>(loop->eventCount());
+  std::vector<double> ga(ng), gb(ng), gt(ng);
+  std::vector<int> crossed(ng);
+  const auto eval = [&](std::vector<double>& g) {
+    return loop->events(nm.time(), nm.state().data(), g.data()) == EvaluationStatus::Ok;
+  };
+  // The earliest crossing's linear estimate in (a, b) from g(a), g(b); -1: none.
+  const auto crossing = [&](const std::vector<double>& g0, const std::vector<double>& g1, double a,
+                            double b, std::size_t& which) {
+    double best = -1;
+    for (std::size_t i = 0; i < ng; ++i)
+      if ((g0[i] > 0 && g1[i] <= 0) || (g0[i] < 0 && g1[i] >= 0)) {
+        const double tau = a + (b - a) * g0[i] / (g0[i] - g1[i]);
+        if (best < 0 || tau < best) {
+          best = tau;
+          which = i;
+        }
+      }
+    return best;
+  };
+  if (!eval(ga)) return StepStatus::NonFinite;
+  while (!near(nm.time(), tEnd) && nm.time() < tEnd) {
+    const double t0 = nm.time(), rest = tEnd - t0;
+    const double count = std::max(1.0, std::ceil(rest / step * (1 - 1e-12)));
+    const bool last = count == 1.0;
+    nm.mark();
+    StepStatus st = nm.stepTo(last ? tEnd : t0 + rest / count, last ? jump : std::nullopt);
+    if (st != StepStatus::Ok) return st;
+    if (!eval(gb)) return StepStatus::NonFinite;
+    std::size_t which = 0;
+    if (crossing(ga, gb, 0, nm.time() - t0, which) < 0) {
+      ga.swap(gb);
+      continue;
+    }
+    // Locate it in (a, b] of the step's length.
+    double a = 0, b = nm.time() - t0;
+    std::vector<double> gl = ga; // g at a
+    int side = 0;                // Illinois: the end kept last time
+    const double tol = 1e-10 * std::max(1.0, std::abs(tEnd));
+    for (int it = 0; it < 100 && b - a > tol; ++it) {
+      std::size_t w = which;
+      crossing(gl, gb, a, b, w);
+      double fa = gl[w], fb = gb[w];
+      if (side == -1) fa *= 0.5; // Illinois: the retained end's value halved
+      if (side == +1) fb *= 0.5;
+      double tau = a + (b - a) * fa / (fa - fb);
+      tau = std::min(std::max(tau, a + 0.01 * (b - a)), b - 0.01 * (b - a));
+      if (b - a < 4 * tol) tau = 0.5 * (a + b);
+      nm.rewind();
+      if ((st = nm.stepTo(t0 + tau)) != StepStatus::Ok) return st;
+      if (!eval(gt)) return StepStatus::NonFinite;
+      std::size_t w2 = w;
+      if (crossing(gl, gt, a, tau, w2) >= 0) { // a crossing in (a, tau]
+        b = tau;
+        gb = gt;
+        which = w2;
+        side = side == -1 ? -1 : -1; // a kept
+      } else {
+        a = tau;
+        gl = gt;
+        side = +1; // b kept
+      }
+    }
+    nm.rewind(); // the state just after the event
+    if ((st = nm.stepTo(t0 + b)) != StepStatus::Ok) return st;
+    if (!eval(gb)) return StepStatus::NonFinite;
+    for (std::size_t i = 0; i < ng; ++i) {
+      crossed[i] = (gl[i] > 0 && gb[i] <= 0) ? -1 : (gl[i] < 0 && gb[i] >= 0) ? 1 : 0;
+      if (crossed[i] != 0) events.push_back({nm.time(), static_cast<int>(i), crossed[i]});
+    }
+    Eigen::VectorXd y = nm.state();
+    loop->onEvent(nm.time(), y, crossed);
+    const EvaluationStatus es = nm.start(nm.time(), y);
+    if (es != EvaluationStatus::Ok)
+      return es == EvaluationStatus::SingularMass ? StepStatus::SingularMass : StepStatus::NonFinite;
+    if (!eval(ga)) return StepStatus::NonFinite;
+  }
+  return StepStatus::Ok;
+}
+
+void runNewmark(CoupledSystem& system, ControlLoop* loop, const Eigen::VectorXd& y0,
+                const SimulationOptions& o, const std::vector<double>& times, Recorder& out) {
+  const double rho = o.integrator == IntegratorKind::GeneralizedAlpha ? o.rhoInfinity : 1.0;
+  std::optional<NewmarkIntegrator> made;
+  if (loop)
+    made.emplace(*loop, o.rtol, o.atol, o.massUpdateSteps, rho);
+  else
+    made.emplace(system, o.rtol, o.atol, o.massUpdateSteps, rho);
+  NewmarkIntegrator& nm = *made;
   const EvaluationStatus s0 = nm.start(0.0, y0);
   if (s0 != EvaluationStatus::Ok) {
     out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
     return;
   }
-  // Each print interval is cut at the forces' jumps and every piece filled with whole steps of
-  // at most o.step, so that a step load starts on a step boundary. A jump within round-off of a
-  // print time (900 x 0.1 is not 90) is taken at that time.
-  const std::vector<double> jumps = system.forceJumps();
+  // Each print interval is cut at the forces' jumps and the discrete controllers' sample times,
+  // and every piece filled with whole steps of at most o.step, so that a step load starts on a
+  // step boundary. A cut within round-off of a print time (900 x 0.1 is not 90) is taken at
+  // that time.
+  std::vector<double> jumps = system.forceJumps();
+  std::vector<double> samples;
+  if (loop) {
+    const std::vector<double> forces = system.forceBreakpoints();
+    for (double b : loop->breakpoints(o.duration))
+      if (!std::binary_search(forces.begin(), forces.end(), b)) samples.push_back(b);
+    jumps.insert(jumps.end(), samples.begin(), samples.end());
+    std::sort(jumps.begin(), jumps.end());
+  }
+  const auto sample = [&](double t) { // a discrete controller's sample time: its new outputs
+    if (!loop || !std::binary_search(samples.begin(), samples.end(), t)) return EvaluationStatus::Ok;
+    Eigen::VectorXd y = nm.state();
+    loop->atBreakpoint(nm.time(), y);
+    return nm.start(nm.time(), y);
+  };
   struct Piece {
     double end;
     std::optional<double> jump; // a force steps at the end
@@ -401,8 +538,15 @@ void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulati
     }
     pieces.push_back({times[k], atPrint});
     StepStatus st = StepStatus::Ok;
-    for (const Piece& piece : pieces)
-      if ((st = nm.advance(piece.end, o.step, piece.jump)) != StepStatus::Ok) break;
+    for (const Piece& piece : pieces) {
+      if ((st = advanceWithEvents(nm, loop, piece.end, o.step, piece.jump, out.res.events)) !=
+          StepStatus::Ok)
+        break;
+      if (piece.jump && piece.end != times[k] && sample(*piece.jump) != EvaluationStatus::Ok) {
+        st = StepStatus::NonFinite;
+        break;
+      }
+    }
     if (st == StepStatus::NotConverged) {
       std::ostringstream m;
       m << "the Newmark iteration did not converge in a step of " << nm.stepSize()
@@ -415,6 +559,10 @@ void runNewmark(CoupledSystem& system, const Eigen::VectorXd& y0, const Simulati
     }
     if (st != StepStatus::Ok) break;
     if (!out.output(times[k], nm.state())) break;
+    if (atPrint && sample(*atPrint) != EvaluationStatus::Ok) {
+      out.fail(SimulationStatus::NonFinite, nm.time(), "the accelerations are not finite");
+      break;
+    }
     if (o.progress) o.progress(times[k], times[k] / o.duration);
   }
   const NewmarkStatistics& s = nm.statistics();
@@ -480,7 +628,7 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
   CoupledOde ode(system);
   return integrate(ode, y0, times, [&](Recorder& out) {
     if (fixedStep(o.integrator))
-      runNewmark(system, y0, o, times, out);
+      runNewmark(system, nullptr, y0, o, times, out);
     else
       runCvode(ode, y0, o, times, out);
   });
@@ -494,6 +642,18 @@ SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
                                 toString(o.integrator));
   const std::vector<double> times = outputTimes(o, y0, system.stateSize());
   return integrate(system, y0, times, [&](Recorder& out) { runCvode(system, y0, o, times, out); });
+}
+
+SimulationResult simulate(ControlLoop& loop, const Eigen::VectorXd& y0,
+                          const SimulationOptions& o) {
+  const std::vector<double> times = outputTimes(o, y0, loop.stateSize());
+  ControlledOde ode(loop, o.duration);
+  return integrate(ode, y0, times, [&](Recorder& out) {
+    if (fixedStep(o.integrator))
+      runNewmark(loop.structure(), &loop, y0, o, times, out);
+    else
+      runCvode(ode, y0, o, times, out);
+  });
 }
 
 SimulationResult simulate(ArtificialGravitySystem& system, const Eigen::VectorXd& y0,

@@ -17,6 +17,7 @@
 // non-finite values.
 
 #include "solve/ArtificialGravitySystem.hpp"
+#include "solve/ControlLoop.hpp"
 #include "solve/CoupledSystem.hpp"
 
 #include <Eigen/Dense>
@@ -97,6 +98,8 @@ public:
   /// At an event: crossed[i] is +1 (g_i rising through zero), -1 (falling) or 0. Changes the
   /// mode, and may reset y.
   virtual void onEvent(double /*t*/, Eigen::VectorXd& /*y*/, const std::vector<int>& /*crossed*/) {}
+  /// At a breakpoint, before the restart there (a discrete controller's sample); may reset y.
+  virtual void atBreakpoint(double /*t*/, Eigen::VectorXd& /*y*/) {}
 };
 
 /// Any first-order system by CVODE (Adams or BDF; std::invalid_argument for a fixed-step
@@ -106,6 +109,14 @@ SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
 
 /// Integrates from y0 at t = 0. Throws std::invalid_argument for bad options or a bad y0.
 SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
+                          const SimulationOptions& options);
+/// The structure with its control systems, from y0 = loop.initialState(...): by CVODE (events
+/// by root-finding, sample times as breakpoints) or by the fixed-step integrators, whose steps
+/// are cut at the sample times and the forces' jumps and split at each switching event: the
+/// step is retried to end on the event (regula falsi with the Illinois rule on the crossing
+/// switching function, to 1e-10 of the time, relative), the mode changed there and the
+/// integration restarted (NewmarkIntegrator::start). Events go to SimulationResult::events.
+SimulationResult simulate(ControlLoop& loop, const Eigen::VectorXd& y0,
                           const SimulationOptions& options);
 /// The spinning station by CVODE (Adams or BDF; std::invalid_argument for a fixed-step
 /// integrator). Snapshot: acceleration = [v_o' (N); omega' (S)], interface loads by both

@@ -1,0 +1,46 @@
+#include "control/SampledBlock.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flexdyn::control {
+
+SampledBlock::SampledBlock(std::unique_ptr<ControlBlock> block, double period)
+    : block_(std::move(block)), period_(period) {
+  if (!block_) throw std::invalid_argument("sampled block: no block");
+  if (!(period > 0) || !std::isfinite(period))
+    throw std::invalid_argument("sample_period must be finite and > 0");
+  heldInputs_.assign(static_cast<std::size_t>(block_->inputCount()), 0.0);
+  heldOutputs_.assign(static_cast<std::size_t>(block_->outputCount()), 0.0);
+}
+
+void SampledBlock::initialize(double t0, const double* u, double* x) {
+  block_->initialize(t0, u, x);
+  sample(t0, x, u);
+}
+
+void SampledBlock::derivatives(double t, const double* x, const double* /*u*/,
+                               double* xdot) const {
+  block_->derivatives(t, x, heldInputs_.data(), xdot);
+}
+
+void SampledBlock::outputs(double /*t*/, const double* /*x*/, const double* /*u*/,
+                           double* y) const {
+  std::copy(heldOutputs_.begin(), heldOutputs_.end(), y);
+}
+
+void SampledBlock::switching(double t, const double* x, const double* /*u*/, double* g) const {
+  block_->switching(t, x, heldInputs_.data(), g);
+}
+
+void SampledBlock::onEvent(double t, double* x, const double* /*u*/,
+                           const std::vector<int>& crossed) {
+  block_->onEvent(t, x, heldInputs_.data(), crossed);
+}
+
+void SampledBlock::sample(double t, double* x, const double* u) {
+  std::copy(u, u + block_->inputCount(), heldInputs_.begin());
+  block_->outputs(t, x, heldInputs_.data(), heldOutputs_.data());
+}
+
+} // namespace flexdyn::control

@@ -1,0 +1,568 @@
+#include "solve/ControlLoop.hpp"
+
+#include "control/SampledBlock.hpp"
+#include "control/SunEphemeris.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace flexdyn::solve {
+
+namespace {
+
+constexpr const char* kAxis[3] = {"x", "y", "z"};
+
+/// Units of a block's state or output by its name (control/*.hpp list them).
+SignalKind kindOf(const std::string& name) {
+  const auto has = [&name](const char* s) { return name.find(s) != std::string::npos; };
+  if (has("torque_rate")) return SignalKind::TorqueRate;
+  if (has("torque")) return SignalKind::Torque;
+  if (has("impulse")) return SignalKind::Impulse;
+  if (has("momentum")) return SignalKind::AngularMomentum;
+  if (has("error") || has("leadlag")) return SignalKind::Angle;
+  return SignalKind::Dimensionless; // jet on states, firing, locked, the drive signal (V)
+}
+
+std::unique_ptr<control::ControlBlock> sampled(std::unique_ptr<control::ControlBlock> b,
+                                               double period, const std::string& name) {
+  if (period == 0) return b;
+  if (!(period > 0) || !std::isfinite(period))
+    throw ControlLoopError("control system " + name + ": sample_period must be > 0");
+  return std::make_unique<control::SampledBlock>(std::move(b), period);
+}
+
+} // namespace
+
+struct ControlLoop::System {
+  enum class Kind { Jets, Cmg, ContinuousDrive, OnOffDrive };
+  Kind kind = Kind::Jets;
+  std::string name;
+  std::unique_ptr<control::ControlBlock> block;
+  Eigen::Index x0 = 0; // offset of its states in y
+  int nx = 0, g0 = 0, ng = 0;
+  std::vector<double> u, out, g;
+  std::vector<int> crossed;
+  std::vector<SignalInfo> signals;
+  // Attitude control: the channels' axes, the sensor, the actuators.
+  std::vector<int> axes;
+  StationPoint sensor, actuator;
+  bool cmgLoop = false;
+  std::vector<StationPoint> jetAt;
+  std::vector<Eigen::Vector3d> jetForce; // thrust times direction, S
+  Eigen::Vector3d error = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero(); // on the station about O_S
+  // Array drives.
+  std::size_t appendage = 0;
+  Eigen::Index axis = 0, hinge = 0; // hinge: the speed's index in u
+  DriveCommand command;
+  double commanded = 0;
+  bool locked() const {
+    return kind == Kind::OnOffDrive && out[control::OnOffArrayDrive::Locked] > 0.5;
+  }
+};
+
+struct ControlLoop::Tracker {
+  explicit Tracker(control::SunTracker t) : tracker(std::move(t)) {}
+  std::string name;
+  std::size_t appendage = 0;
+  Eigen::Index hinge = 0; // first hinge speed
+  control::SunTracker tracker;
+  control::TrackingCommand command;
+  control::Illumination light;
+  Eigen::Vector3d sun = Eigen::Vector3d::UnitX(); // station axes
+  double pointing = 0;                            // actual normal to the Sun, rad
+  std::vector<SignalInfo> signals;
+};
+
+ControlLoop::ControlLoop(CoupledSystem& structure, Guidance guidance)
+    : sys_(structure), guidance_(std::move(guidance)), ny_(structure.stateSize()) {
+  if (!guidance_.reference)
+    guidance_.reference =
+        std::make_shared<control::InertialHold>(Eigen::Quaterniond::Identity());
+  if (!(guidance_.timeScale > 0) || !std::isfinite(guidance_.timeScale))
+    throw ControlLoopError("guidance: the time scale must be > 0");
+  if (guidance_.orbit)
+    for (int a = 0; a < 3; ++a) orbitSignals_.push_back({std::string("position_") + kAxis[a],
+                                                         SignalKind::Length});
+  position_.setZero();
+  velocity_.setZero();
+  ydWork_ = Eigen::VectorXd::Zero(ny_);
+}
+
+ControlLoop::~ControlLoop() = default;
+
+std::size_t ControlLoop::systemCount() const { return systems_.size(); }
+const std::string& ControlLoop::systemName(std::size_t i) const { return systems_.at(i)->name; }
+const std::vector<SignalInfo>& ControlLoop::signals(std::size_t i) const {
+  return systems_.at(i)->signals;
+}
+std::size_t ControlLoop::trackerCount() const { return trackers_.size(); }
+const std::string& ControlLoop::trackerName(std::size_t i) const { return trackers_.at(i)->name; }
+const std::vector<SignalInfo>& ControlLoop::trackerSignals(std::size_t i) const {
+  return trackers_.at(i)->signals;
+}
+
+void ControlLoop::addSystem(std::unique_ptr<System> s) {
+  for (const auto& o : systems_)
+    if (o->name == s->name) throw ControlLoopError("control system " + s->name + ": defined twice");
+  s->x0 = ny_ + nx_;
+  s->nx = s->block->stateCount();
+  s->g0 = ng_;
+  s->ng = s->block->switchCount();
+  s->u.assign(static_cast<std::size_t>(s->block->inputCount()), 0.0);
+  s->out.assign(static_cast<std::size_t>(s->block->outputCount()), 0.0);
+  s->g.assign(static_cast<std::size_t>(s->ng), 0.0);
+  s->crossed.assign(static_cast<std::size_t>(s->ng), 0);
+  for (const std::string& n : s->block->stateNames()) s->signals.push_back({n, kindOf(n)});
+  for (const std::string& n : s->block->outputNames()) s->signals.push_back({n, kindOf(n)});
+  nx_ += s->nx;
+  ng_ += s->ng;
+  gWork_.assign(static_cast<std::size_t>(ng_), 0.0);
+  jx_ = jf0_ = jf1_ = Eigen::VectorXd::Zero(nx_);
+  systems_.push_back(std::move(s));
+}
+
+void ControlLoop::addReactionJets(std::string name, control::ReactionJetParameters parameters,
+                                  AttitudeSensor sensor, std::vector<JetMount> mounts,
+                                  double samplePeriod) {
+  auto s = std::make_unique<System>();
+  s->kind = System::Kind::Jets;
+  s->name = std::move(name);
+  const std::string who = "control system " + s->name;
+  if (mounts.size() != parameters.jets.size())
+    throw ControlLoopError(who + ": " + std::to_string(mounts.size()) + " jet mounts for " +
+                           std::to_string(parameters.jets.size()) + " jets");
+  for (std::size_t j = 0; j < mounts.size(); ++j) {
+    const JetMount& m = mounts[j];
+    const std::string jw = who + " jet " + std::to_string(j + 1);
+    if (!(m.direction.norm() > 0) || !m.direction.allFinite())
+      throw ControlLoopError(jw + ": zero or non-finite direction");
+    s->jetAt.push_back(sys_.stationPoint(m.grid, m.point, jw));
+    s->jetForce.push_back(parameters.jets[j].thrust * m.direction.normalized());
+  }
+  for (const control::JetChannel& c : parameters.channels) s->axes.push_back(c.axis);
+  s->sensor = sys_.stationPoint(sensor.grid, Eigen::Vector3d::Zero(), who + " sensor");
+  try {
+    s->block = sampled(std::make_unique<control::ReactionJetControl>(std::move(parameters)),
+                       samplePeriod, s->name);
+  } catch (const control::ReactionJetError& e) {
+    throw ControlLoopError(who + ": " + e.what());
+  }
+  std::vector<SignalInfo> own;
+  for (int a : s->axes) {
+    own.push_back({std::string("attitude_error_") + kAxis[a], SignalKind::Angle});
+    own.push_back({std::string("rate_error_") + kAxis[a], SignalKind::AngularRate});
+  }
+  for (int a = 0; a < 3; ++a) own.push_back({std::string("torque_") + kAxis[a], SignalKind::Torque});
+  s->signals = own;
+  addSystem(std::move(s));
+}
+
+void ControlLoop::addCmg(std::string name, control::SimplifiedCmgParameters parameters,
+                         AttitudeSensor sensor, std::optional<std::int64_t> grid,
+                         double samplePeriod) {
+  auto s = std::make_unique<System>();
+  s->kind = System::Kind::Cmg;
+  s->name = std::move(name);
+  const std::string who = "control system " + s->name;
+  for (const control::CmgChannel& c : parameters.channels) s->axes.push_back(c.axis);
+  s->cmgLoop = parameters.cmgLoop;
+  s->sensor = sys_.stationPoint(sensor.grid, Eigen::Vector3d::Zero(), who + " sensor");
+  s->actuator = sys_.stationPoint(grid, Eigen::Vector3d::Zero(), who);
+  try {
+    s->block = sampled(std::make_unique<control::SimplifiedCmg>(std::move(parameters)),
+                       samplePeriod, s->name);
+  } catch (const control::CmgError& e) {
+    throw ControlLoopError(who + ": " + e.what());
+  }
+  for (int a : s->axes)
+    s->signals.push_back({std::string("attitude_error_") + kAxis[a], SignalKind::Angle});
+  addSystem(std::move(s));
+}
+
+namespace {
+
+/// The speed index of hinge `axis` of appendage j, or a ControlLoopError.
+Eigen::Index hingeSpeed(const CoupledSystem& sys, std::size_t j, Eigen::Index axis,
+                        const std::string& who) {
+  if (j >= sys.appendageCount()) throw ControlLoopError(who + ": no such appendage");
+  if (axis < 0 || axis >= sys.hingeCount(j))
+    throw ControlLoopError(who + ": appendage " + sys.appendageName(j) + " has " +
+                           std::to_string(sys.hingeCount(j)) + " hinge axes, not axis " +
+                           std::to_string(axis + 1));
+  return sys.hingeOffset(j) + axis;
+}
+
+} // namespace
+
+void ControlLoop::addContinuousDrive(std::string name,
+                                     control::ContinuousDriveParameters parameters,
+                                     std::size_t appendage, Eigen::Index axis,
+                                     DriveCommand command, double samplePeriod) {
+  auto s = std::make_unique<System>();
+  s->kind = System::Kind::ContinuousDrive;
+  s->name = std::move(name);
+  const std::string who = "control system " + s->name;
+  s->hinge = hingeSpeed(sys_, appendage, axis, who);
+  try {
+    s->block = sampled(std::make_unique<control::ContinuousArrayDrive>(parameters), samplePeriod,
+                       s->name);
+  } catch (const control::ContinuousArrayDriveError& e) {
+    throw ControlLoopError(who + ": " + e.what());
+  }
+  if (command.tracker >= static_cast<int>(trackers_.size()) || command.trackerAxis < 0 ||
+      command.trackerAxis > 1)
+    throw ControlLoopError(who + ": no such sun tracker or tracker axis");
+  s->appendage = appendage;
+  s->axis = axis;
+  s->command = std::move(command);
+  s->signals = {{"command", SignalKind::Angle},
+                {"angle", SignalKind::Angle},
+                {"rate", SignalKind::AngularRate}};
+  addSystem(std::move(s));
+}
+
+void ControlLoop::addOnOffDrive(std::string name, control::OnOffDriveParameters parameters,
+                                std::size_t appendage, Eigen::Index axis, DriveCommand command) {
+  auto s = std::make_unique<System>();
+  s->kind = System::Kind::OnOffDrive;
+  s->name = std::move(name);
+  const std::string who = "control system " + s->name;
+  s->hinge = hingeSpeed(sys_, appendage, axis, who);
+  for (const auto& o : systems_)
+    if (o->kind == System::Kind::OnOffDrive && o->hinge == s->hinge)
+      throw ControlLoopError(who + ": hinge already driven by " + o->name);
+  try {
+    s->block = std::make_unique<control::OnOffArrayDrive>(parameters);
+  } catch (const control::OnOffArrayDriveError& e) {
+    throw ControlLoopError(who + ": " + e.what());
+  }
+  if (command.tracker >= static_cast<int>(trackers_.size()) || command.trackerAxis < 0 ||
+      command.trackerAxis > 1)
+    throw ControlLoopError(who + ": no such sun tracker or tracker axis");
+  s->appendage = appendage;
+  s->axis = axis;
+  s->command = std::move(command);
+  s->signals = {{"command", SignalKind::Angle},
+                {"angle", SignalKind::Angle},
+                {"rate", SignalKind::AngularRate},
+                {"holding_torque", SignalKind::Torque}};
+  addSystem(std::move(s));
+}
+
+int ControlLoop::addSunTracker(std::string name, std::size_t appendage,
+                               const Eigen::Vector3d& arrayNormal) {
+  const std::string who = "sun tracker " + name;
+  if (!guidance_.orbit) throw ControlLoopError(who + ": needs an [orbit]");
+  if (appendage >= sys_.appendageCount()) throw ControlLoopError(who + ": no such appendage");
+  if (sys_.hingeCount(appendage) < 2)
+    throw ControlLoopError(who + ": appendage " + sys_.appendageName(appendage) +
+                           " needs two hinge axes (orbit and seasonal adjust)");
+  // The hinge in station axes at zero angles: u_k = C_SJ a_k, n0 = C_SJ n0_J.
+  const Eigen::Matrix3d C = sys_.appendageOrientation(appendage);
+  control::HingeAxes axes;
+  axes.first = C * sys_.hingeAxis(appendage, 0);
+  axes.second = C * sys_.hingeAxis(appendage, 1);
+  axes.arrayNormal = C * arrayNormal;
+  std::optional<control::SunTracker> tracker;
+  try {
+    tracker.emplace(axes);
+  } catch (const control::SunTrackingError& e) {
+    throw ControlLoopError(who + ": " + e.what());
+  }
+  auto t = std::make_unique<Tracker>(*tracker);
+  t->name = std::move(name);
+  t->appendage = appendage;
+  t->hinge = sys_.hingeOffset(appendage);
+  for (int a = 0; a < 3; ++a)
+    t->signals.push_back({std::string("sun_") + kAxis[a], SignalKind::Dimensionless});
+  t->signals.push_back({"command_1", SignalKind::Angle});
+  t->signals.push_back({"command_2", SignalKind::Angle});
+  t->signals.push_back({"pointing_error", SignalKind::Angle});
+  t->signals.push_back({"sunlit_fraction", SignalKind::Dimensionless});
+  trackers_.push_back(std::move(t));
+  return static_cast<int>(trackers_.size()) - 1;
+}
+
+void ControlLoop::guide(double t, const double* y) {
+  const double ts = t * guidance_.timeScale; // seconds from the epoch
+  reference_ = guidance_.reference->at(ts);
+  reference_.angularVelocity *= guidance_.timeScale; // rad per time unit
+  if (!guidance_.orbit) return;
+  const control::OrbitState o = guidance_.orbit->state(ts);
+  position_ = o.position;
+  velocity_ = o.velocity;
+  if (trackers_.empty()) return;
+  const control::SunPosition sp = control::sunPosition(guidance_.epochJulianDate + ts / 86400.0);
+  const Eigen::Vector3d sun = sp.distance * sp.direction;
+  sunInertial_ = (sun - position_).normalized();
+  const Eigen::Matrix3d C0 = CoupledSystem::attitude(y); // the sun sensor sees the attitude
+  for (auto& tr : trackers_) {
+    tr->sun = C0.transpose() * sunInertial_;
+    const Eigen::Vector2d now(y[tr->hinge + 1], y[tr->hinge + 2]);
+    tr->command = tr->tracker.command(tr->sun, Eigen::Vector3d::Zero(), now);
+    const Eigen::Vector3d n = tr->tracker.arrayNormal(now);
+    tr->pointing = std::atan2(n.cross(tr->sun).norm(), n.dot(tr->sun));
+    tr->light = control::earthShadow(position_, sun, guidance_.orbit->earth().radius);
+  }
+}
+
+void ControlLoop::sense(double t, const double* y) {
+  const Eigen::Index nq = sys_.nq(), ns = sys_.stationModeCount();
+  const double* u = y + nq;
+  bool attitude = false;
+  for (const auto& s : systems_)
+    attitude |= s->kind == System::Kind::Jets || s->kind == System::Kind::Cmg;
+  Eigen::Vector3d e = Eigen::Vector3d::Zero(), w(u[3], u[4], u[5]), wRel = w;
+  if (attitude) { // e: the rotation vector of C_SB = (C_BI C_0)^T (the commanded axes in S)
+    const Eigen::Matrix3d Csb = (reference_.inertialToBody * CoupledSystem::attitude(y)).transpose();
+    const Eigen::AngleAxisd aa(Csb);
+    e = aa.angle() * aa.axis();
+    wRel -= Csb * reference_.angularVelocity;
+  }
+  const Eigen::Map<const Eigen::VectorXd> xs(y + 7, ns), xsd(u + 6, ns);
+  for (auto& sp : systems_) {
+    System& s = *sp;
+    switch (s.kind) {
+    case System::Kind::Jets:
+    case System::Kind::Cmg: {
+      s.error = e;
+      s.rate = wRel;
+      if (s.sensor.shapes.cols() > 0) { // the grid's own rotation and rate
+        s.error.noalias() -= s.sensor.shapes.bottomRows<3>() * xs;
+        s.rate.noalias() += s.sensor.shapes.bottomRows<3>() * xsd;
+      }
+      const auto nc = s.axes.size();
+      for (std::size_t c = 0; c < nc; ++c) {
+        if (s.kind == System::Kind::Jets) {
+          s.u[2 * c] = s.error[s.axes[c]];
+          s.u[2 * c + 1] = s.rate[s.axes[c]];
+        } else {
+          s.u[c] = s.error[s.axes[c]];
+        }
+      }
+      if (s.cmgLoop)
+        for (int a = 0; a < 3; ++a) s.u[nc + static_cast<std::size_t>(a)] = w[a];
+      break;
+    }
+    case System::Kind::ContinuousDrive:
+    case System::Kind::OnOffDrive:
+      s.commanded = s.command.tracker >= 0
+                        ? trackers_[static_cast<std::size_t>(s.command.tracker)]
+                              ->command.angles[s.command.trackerAxis]
+                        : s.command.angle(t);
+      s.u[0] = s.commanded;
+      s.u[1] = y[s.hinge + 1];
+      s.u[2] = u[s.hinge];
+      if (s.kind == System::Kind::OnOffDrive)
+        s.u[control::OnOffArrayDrive::HoldingTorque] =
+            sys_.holdingTorque(s.appendage, s.axis);
+      break;
+    }
+  }
+}
+
+void ControlLoop::actuate(double t, const double* y) {
+  Eigen::VectorXd& f = sys_.controlForce();
+  f.setZero();
+  for (auto& sp : systems_) {
+    System& s = *sp;
+    s.block->outputs(t, y + s.x0, s.u.data(), s.out.data());
+    switch (s.kind) {
+    case System::Kind::Jets:
+      s.torque.setZero();
+      for (std::size_t j = 0; j < s.jetAt.size(); ++j)
+        if (s.out[j] > 0.5) {
+          CoupledSystem::addWrench(s.jetAt[j], s.jetForce[j], Eigen::Vector3d::Zero(), f);
+          s.torque += s.jetAt[j].position.cross(s.jetForce[j]);
+        }
+      break;
+    case System::Kind::Cmg:
+      s.torque = Eigen::Vector3d(s.out[0], s.out[1], s.out[2]);
+      CoupledSystem::addWrench(s.actuator, Eigen::Vector3d::Zero(), s.torque, f);
+      break;
+    case System::Kind::ContinuousDrive:
+    case System::Kind::OnOffDrive:
+      if (!s.locked()) f[s.hinge] += s.out[0]; // array_torque; a held hinge: the constraint's
+      break;
+    }
+  }
+}
+
+Eigen::VectorXd ControlLoop::initialState(double t0, const Eigen::VectorXd& ys) {
+  if (ys.size() != ny_) throw ControlLoopError("control loop: structure state size");
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(stateSize());
+  y.head(ny_) = ys;
+  const Eigen::Index nq = sys_.nq();
+  // A drive at rest starts held, so that its holding torque is known to its friction logic.
+  for (auto& s : systems_)
+    if (s->kind == System::Kind::OnOffDrive)
+      sys_.holdHinge(s->appendage, s->axis, y[nq + s->hinge] == 0.0);
+  guide(t0, y.data());
+  sense(t0, y.data());
+  actuate(t0, y.data());
+  if (sys_.derivatives(t0, y.data(), ydWork_.data()) != EvaluationStatus::Ok)
+    throw ControlLoopError("control loop: the structure cannot be evaluated at the start");
+  sense(t0, y.data());
+  for (auto& s : systems_) s->block->initialize(t0, s->u.data(), y.data() + s->x0);
+  needsHolding_ = false;
+  for (auto& s : systems_)
+    if (s->kind == System::Kind::OnOffDrive) {
+      s->block->outputs(t0, y.data() + s->x0, s->u.data(), s->out.data());
+      sys_.holdHinge(s->appendage, s->axis, s->locked());
+      needsHolding_ |= s->locked();
+    }
+  return y;
+}
+
+EvaluationStatus ControlLoop::derivatives(double t, const double* y, double* ydot) {
+  guide(t, y);
+  sense(t, y);
+  actuate(t, y);
+  const EvaluationStatus st = sys_.derivatives(t, y, ydot);
+  if (st != EvaluationStatus::Ok) return st;
+  for (auto& s : systems_) {
+    if (s->kind == System::Kind::OnOffDrive)
+      s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
+    if (s->nx > 0) s->block->derivatives(t, y + s->x0, s->u.data(), ydot + s->x0);
+  }
+  for (Eigen::Index i = ny_; i < ny_ + nx_; ++i)
+    if (!std::isfinite(ydot[i])) return EvaluationStatus::NonFinite;
+  return EvaluationStatus::Ok;
+}
+
+EvaluationStatus ControlLoop::events(double t, const double* y, double* g) {
+  guide(t, y);
+  sense(t, y);
+  if (needsHolding_) { // the holding torques of the present state
+    actuate(t, y);
+    const EvaluationStatus st = sys_.derivatives(t, y, ydWork_.data());
+    if (st != EvaluationStatus::Ok) return st;
+    for (auto& s : systems_)
+      if (s->kind == System::Kind::OnOffDrive)
+        s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
+  }
+  for (auto& s : systems_)
+    if (s->ng > 0) s->block->switching(t, y + s->x0, s->u.data(), g + s->g0);
+  return EvaluationStatus::Ok;
+}
+
+void ControlLoop::onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& crossed) {
+  if (events(t, y.data(), gWork_.data()) != EvaluationStatus::Ok) // the inputs at t
+    return;
+  const Eigen::Index nq = sys_.nq();
+  needsHolding_ = false;
+  for (auto& s : systems_) {
+    bool any = false;
+    for (int i = 0; i < s->ng; ++i) {
+      s->crossed[static_cast<std::size_t>(i)] = crossed[static_cast<std::size_t>(s->g0 + i)];
+      any |= s->crossed[static_cast<std::size_t>(i)] != 0;
+    }
+    if (any) s->block->onEvent(t, y.data() + s->x0, s->u.data(), s->crossed);
+    if (s->kind == System::Kind::OnOffDrive) {
+      s->block->outputs(t, y.data() + s->x0, s->u.data(), s->out.data());
+      sys_.holdHinge(s->appendage, s->axis, s->locked());
+      if (s->locked()) y[nq + s->hinge] = 0.0; // stuck: at rest relative to the station
+      needsHolding_ |= s->locked();
+    }
+  }
+}
+
+std::vector<double> ControlLoop::breakpoints(double duration) const {
+  std::vector<double> b = sys_.forceBreakpoints();
+  for (const auto& s : systems_)
+    if (const double T = s->block->samplePeriod(); T > 0)
+      for (long k = 1; static_cast<double>(k) * T < duration; ++k)
+        b.push_back(static_cast<double>(k) * T);
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+void ControlLoop::atBreakpoint(double t, Eigen::VectorXd& y) {
+  bool any = false;
+  for (const auto& s : systems_)
+    if (const double T = s->block->samplePeriod(); T > 0) any = true;
+  if (!any) return;
+  guide(t, y.data());
+  sense(t, y.data());
+  for (auto& s : systems_)
+    if (const double T = s->block->samplePeriod(); T > 0) {
+      const double k = std::round(t / T);
+      if (k >= 1 && std::abs(t - k * T) <= 1e-9 * std::max(1.0, std::abs(t)))
+        s->block->sample(t, y.data() + s->x0, s->u.data());
+    }
+}
+
+EvaluationStatus ControlLoop::snapshot(double t, const Eigen::VectorXd& y, Snapshot& out) {
+  guide(t, y.data());
+  sense(t, y.data());
+  actuate(t, y.data());
+  const EvaluationStatus st = sys_.snapshot(t, y.head(ny_), out);
+  if (st != EvaluationStatus::Ok) return st;
+  out.controlSignals.clear();
+  out.controlTorque.setZero();
+  for (auto& sp : systems_) {
+    System& s = *sp;
+    if (s.kind == System::Kind::OnOffDrive) {
+      s.u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s.appendage, s.axis);
+      s.block->outputs(t, y.data() + s.x0, s.u.data(), s.out.data());
+    }
+    Eigen::VectorXd v(static_cast<Eigen::Index>(s.signals.size()));
+    Eigen::Index k = 0;
+    switch (s.kind) {
+    case System::Kind::Jets:
+      for (int a : s.axes) {
+        v[k++] = s.error[a];
+        v[k++] = s.rate[a];
+      }
+      for (int a = 0; a < 3; ++a) v[k++] = s.torque[a];
+      out.controlTorque += s.torque;
+      break;
+    case System::Kind::Cmg:
+      for (int a : s.axes) v[k++] = s.error[a];
+      out.controlTorque += s.torque;
+      break;
+    case System::Kind::ContinuousDrive:
+    case System::Kind::OnOffDrive:
+      v[k++] = s.commanded;
+      v[k++] = s.u[1];
+      v[k++] = s.u[2];
+      if (s.kind == System::Kind::OnOffDrive) v[k++] = s.u[3];
+      break;
+    }
+    for (int i = 0; i < s.nx; ++i) v[k++] = y[s.x0 + i];
+    for (double o : s.out) v[k++] = o;
+    out.controlSignals.push_back(std::move(v));
+  }
+  for (const auto& tr : trackers_) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(tr->signals.size()));
+    v << tr->sun, tr->command.angles, tr->pointing, tr->light.sunlitFraction;
+    out.controlSignals.push_back(std::move(v));
+  }
+  if (guidance_.orbit) out.controlSignals.push_back(position_);
+  return EvaluationStatus::Ok;
+}
+
+void ControlLoop::stateJacobian(double t, const double* y, Eigen::MatrixXd& J) {
+  J.setZero(nx_, nx_);
+  guide(t, y);
+  sense(t, y);
+  Eigen::VectorXd &x = jx_, &f0 = jf0_, &f1 = jf1_;
+  x = Eigen::Map<const Eigen::VectorXd>(y + ny_, nx_);
+  for (auto& s : systems_) {
+    if (s->nx == 0) continue;
+    const Eigen::Index o = s->x0 - ny_;
+    s->block->derivatives(t, x.data() + o, s->u.data(), f0.data() + o);
+    for (int i = 0; i < s->nx; ++i) {
+      const double xi = x[o + i], d = 1e-7 * std::max(1.0, std::abs(xi));
+      x[o + i] = xi + d;
+      s->block->derivatives(t, x.data() + o, s->u.data(), f1.data() + o);
+      x[o + i] = xi;
+      J.block(o, o + i, s->nx, 1) = (f1.segment(o, s->nx) - f0.segment(o, s->nx)) / d;
+    }
+  }
+}
+
+} // namespace flexdyn::solve
