@@ -39,8 +39,8 @@ struct ControlLoop::System {
   Kind kind = Kind::Jets;
   std::string name;
   std::unique_ptr<control::ControlBlock> block;
-  Eigen::Index x0 = 0; // offset of its states in y
-  int nx = 0, g0 = 0, ng = 0;
+  Eigen::Index x0 = 0; // offset of its states in y: the block's, then the drives' work
+  int nx = 0, nb = 0, g0 = 0, ng = 0;
   std::vector<double> u, out, g;
   std::vector<int> crossed;
   std::vector<SignalInfo> signals;
@@ -107,7 +107,9 @@ void ControlLoop::addSystem(std::unique_ptr<System> s) {
   for (const auto& o : systems_)
     if (o->name == s->name) throw ControlLoopError("control system " + s->name + ": defined twice");
   s->x0 = ny_ + nx_;
-  s->nx = s->block->stateCount();
+  s->nb = s->block->stateCount();
+  const bool drive = s->kind == System::Kind::ContinuousDrive || s->kind == System::Kind::OnOffDrive;
+  s->nx = s->nb + (s->kind == System::Kind::OnOffDrive ? 2 : drive ? 1 : 0);
   s->g0 = ng_;
   s->ng = s->block->switchCount();
   s->u.assign(static_cast<std::size_t>(s->block->inputCount()), 0.0);
@@ -115,6 +117,8 @@ void ControlLoop::addSystem(std::unique_ptr<System> s) {
   s->g.assign(static_cast<std::size_t>(s->ng), 0.0);
   s->crossed.assign(static_cast<std::size_t>(s->ng), 0);
   for (const std::string& n : s->block->stateNames()) s->signals.push_back({n, kindOf(n)});
+  if (drive) s->signals.push_back({"motor_work", SignalKind::Energy});
+  if (s->kind == System::Kind::OnOffDrive) s->signals.push_back({"friction_work", SignalKind::Energy});
   for (const std::string& n : s->block->outputNames()) s->signals.push_back({n, kindOf(n)});
   nx_ += s->nx;
   ng_ += s->ng;
@@ -384,7 +388,8 @@ void ControlLoop::actuate(double t, const double* y) {
       break;
     case System::Kind::ContinuousDrive:
     case System::Kind::OnOffDrive:
-      if (!s.locked()) f[s.hinge] += s.out[0]; // array_torque; a held hinge: the constraint's
+      if (!sys_.hingeHeld(s.appendage, s.axis)) // a held hinge's torque is the constraint's
+        f[s.hinge] += s.out[0];                 // array_torque
       break;
     }
   }
@@ -425,7 +430,19 @@ EvaluationStatus ControlLoop::derivatives(double t, const double* y, double* ydo
   for (auto& s : systems_) {
     if (s->kind == System::Kind::OnOffDrive)
       s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
-    if (s->nx > 0) s->block->derivatives(t, y + s->x0, s->u.data(), ydot + s->x0);
+    if (s->nb > 0) s->block->derivatives(t, y + s->x0, s->u.data(), ydot + s->x0);
+    const double rate = s->u.size() > 2 ? s->u[2] : 0.0;
+    switch (s->kind) { // the drives' work: torque times the hinge rate
+    case System::Kind::ContinuousDrive:
+      ydot[s->x0 + s->nb] = s->out[control::ContinuousArrayDrive::ArrayTorque] * rate;
+      break;
+    case System::Kind::OnOffDrive:
+      ydot[s->x0 + s->nb] = s->out[control::OnOffArrayDrive::MotorTorque] * rate;
+      ydot[s->x0 + s->nb + 1] = s->out[control::OnOffArrayDrive::FrictionTorque] * rate;
+      break;
+    default:
+      break;
+    }
   }
   for (Eigen::Index i = ny_; i < ny_ + nx_; ++i)
     if (!std::isfinite(ydot[i])) return EvaluationStatus::NonFinite;
@@ -449,24 +466,38 @@ EvaluationStatus ControlLoop::events(double t, const double* y, double* g) {
 }
 
 void ControlLoop::onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& crossed) {
-  if (events(t, y.data(), gWork_.data()) != EvaluationStatus::Ok) // the inputs at t
-    return;
+  if (events(t, y.data(), gWork_.data()) != EvaluationStatus::Ok) return; // the inputs at t
   const Eigen::Index nq = sys_.nq();
-  needsHolding_ = false;
   for (auto& s : systems_) {
     bool any = false;
     for (int i = 0; i < s->ng; ++i) {
       s->crossed[static_cast<std::size_t>(i)] = crossed[static_cast<std::size_t>(s->g0 + i)];
       any |= s->crossed[static_cast<std::size_t>(i)] != 0;
     }
-    if (any) s->block->onEvent(t, y.data() + s->x0, s->u.data(), s->crossed);
+    if (!any) continue;
+    if (s->kind == System::Kind::OnOffDrive && !sys_.hingeHeld(s->appendage, s->axis)) {
+      // A slipping drive's holding torque: its hinge held for one evaluation at (t, y), its own
+      // torque left out and everything else as it acts now.
+      sys_.holdHinge(s->appendage, s->axis, true);
+      const double rate = y[nq + s->hinge];
+      y[nq + s->hinge] = 0.0;
+      actuate(t, y.data());
+      const EvaluationStatus st = sys_.derivatives(t, y.data(), ydWork_.data());
+      y[nq + s->hinge] = rate;
+      s->u[control::OnOffArrayDrive::HoldingTorque] =
+          st == EvaluationStatus::Ok ? sys_.holdingTorque(s->appendage, s->axis) : 0.0;
+      sys_.holdHinge(s->appendage, s->axis, false);
+    }
+    s->block->onEvent(t, y.data() + s->x0, s->u.data(), s->crossed);
+  }
+  needsHolding_ = false;
+  for (auto& s : systems_)
     if (s->kind == System::Kind::OnOffDrive) {
       s->block->outputs(t, y.data() + s->x0, s->u.data(), s->out.data());
       sys_.holdHinge(s->appendage, s->axis, s->locked());
       if (s->locked()) y[nq + s->hinge] = 0.0; // stuck: at rest relative to the station
       needsHolding_ |= s->locked();
     }
-  }
 }
 
 std::vector<double> ControlLoop::breakpoints(double duration) const {
@@ -551,16 +582,16 @@ void ControlLoop::stateJacobian(double t, const double* y, Eigen::MatrixXd& J) {
   sense(t, y);
   Eigen::VectorXd &x = jx_, &f0 = jf0_, &f1 = jf1_;
   x = Eigen::Map<const Eigen::VectorXd>(y + ny_, nx_);
-  for (auto& s : systems_) {
-    if (s->nx == 0) continue;
+  for (auto& s : systems_) { // the work states are quadratures: no columns
+    if (s->nb == 0) continue;
     const Eigen::Index o = s->x0 - ny_;
     s->block->derivatives(t, x.data() + o, s->u.data(), f0.data() + o);
-    for (int i = 0; i < s->nx; ++i) {
+    for (int i = 0; i < s->nb; ++i) {
       const double xi = x[o + i], d = 1e-7 * std::max(1.0, std::abs(xi));
       x[o + i] = xi + d;
       s->block->derivatives(t, x.data() + o, s->u.data(), f1.data() + o);
       x[o + i] = xi;
-      J.block(o, o + i, s->nx, 1) = (f1.segment(o, s->nx) - f0.segment(o, s->nx)) / d;
+      J.block(o, o + i, s->nb, 1) = (f1.segment(o, s->nb) - f0.segment(o, s->nb)) / d;
     }
   }
 }

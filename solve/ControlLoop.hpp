@@ -27,8 +27,12 @@
 // Discrete controllers (sample period > 0, control::SampledBlock): their sample times are
 // breakpoints (the integrators stop there and call atBreakpoint).
 //
+// Work. Each drive carries the work of its torque on the hinge as states, integrated with the
+// rest: motor_work = int T theta' dt (continuous drive: the array torque; on-off: the motor's)
+// and, on-off, friction_work = int T_f theta' dt (zero while stuck), for energy bookkeeping.
+//
 // Signals recorded per system (snapshot's controlSignals, signalNames): sensed errors and rates,
-// the block's states and outputs, the command (drives), the sun direction, pointing error and
+// the block's states, the work states and the block's outputs, the command (drives), the sun direction, pointing error and
 // shadow (trackers), and the orbit position. Nothing in derivatives() or events() allocates.
 
 #include "control/AttitudeReference.hpp"
@@ -87,7 +91,7 @@ struct Guidance {
 
 /// Physical kind of a recorded signal (units from the run's unit system).
 enum class SignalKind { Angle, AngularRate, Torque, TorqueRate, Force, Impulse, AngularMomentum,
-                        Length, Dimensionless };
+                        Energy, Length, Dimensionless };
 
 struct SignalInfo {
   std::string name;
