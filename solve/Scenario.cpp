@@ -1,5 +1,6 @@
 #include "solve/Scenario.hpp"
 
+#include "solve/detail/ControlSections.hpp"
 #include "solve/detail/SolverSections.hpp"
 #include "solve/detail/TomlTable.hpp"
 #include "synth/ModalDatabase.hpp"
@@ -405,6 +406,7 @@ Scenario parseScenario(std::string_view text, const std::filesystem::path& file)
 
   if (auto load = top.optionalTable("load")) s.load = readLoad(*load, s.appendages);
   detail::readSolverSections(top, s);
+  detail::readControlSections(top, s);
   top.finish();
   return s;
 }

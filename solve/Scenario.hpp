@@ -10,6 +10,11 @@
 // Every error is a ScenarioError carrying file, line, column and the key, e.g.
 //   "case.toml:12:15: appendage[2].attach_grid: grid 99 is not in station component core".
 
+#include "control/BrouwerLyddane.hpp"
+#include "control/ContinuousArrayDrive.hpp"
+#include "control/OnOffArrayDrive.hpp"
+#include "control/ReactionJetControl.hpp"
+#include "control/SimplifiedCmg.hpp"
 #include "synth/ComponentModes.hpp"
 #include "synth/LinearAssembly.hpp"
 
@@ -140,6 +145,92 @@ struct InternalLoadsSpec {
   SourcePosition at;
 };
 
+// ---------------------------------------------------------------------------------------------
+// Control keys (docs/scenario.md "Control systems"): the zero-G station's control systems
+// (solve/ControlLoop.hpp), read with the rest, checked against the model by the set-up.
+
+/// [orbit]: Brouwer mean elements at the epoch (SI, radians), the epoch and the zonal field.
+struct OrbitSpec {
+  control::OrbitalElements elements;
+  control::EarthZonalModel earth;
+  double epochJulianDate = 0;
+  SourcePosition at;
+};
+
+/// [attitude_reference]: inertial hold (I onto the held axes) or LVLH hold along the orbit.
+struct AttitudeReferenceSpec {
+  bool lvlh = false;
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  SourcePosition at;
+};
+
+/// [[control.reaction_jets.jet]]: where the jet sits (station grid or point) and its thrust's
+/// direction (S axes, normalised).
+struct JetMountSpec {
+  std::optional<std::int64_t> grid;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  SourcePosition gridAt;
+};
+
+/// An attitude controller's name, sensor (a station grid, or the rigid station's axes) and
+/// sample period (0: continuous).
+struct AttitudeControllerSpec {
+  std::string name;
+  std::optional<std::int64_t> sensorGrid;
+  double samplePeriod = 0;
+  SourcePosition at, sensorGridAt;
+};
+
+/// [[control.reaction_jets]]
+struct ReactionJetsSpec : AttitudeControllerSpec {
+  control::ReactionJetParameters parameters;
+  std::vector<JetMountSpec> mounts; // one per parameters.jets
+};
+
+/// [[control.cmg]]; a channel's inertia 0 stands for the structure's (the set-up computes it).
+struct CmgSpec : AttitudeControllerSpec {
+  std::optional<std::int64_t> grid;
+  control::SimplifiedCmgParameters parameters;
+  std::vector<SourcePosition> channelAt;
+  SourcePosition gridAt;
+};
+
+/// [[control.sun_tracker]]
+struct SunTrackerSpec {
+  std::string name, appendage;
+  Eigen::Vector3d arrayNormal = Eigen::Vector3d::UnitZ(); // appendage axes
+  SourcePosition at;
+};
+
+/// [[control.array_drive]]: its hinge, its type's constants and its command (an angle history,
+/// or a sun tracker's angle).
+struct ArrayDriveSpec {
+  std::string name, appendage;
+  Eigen::Index axis = 0; // 0-based hinge axis
+  bool onOff = false;
+  std::string command;                // force-history spec (rad), or
+  std::optional<double> commandAngle; // a constant (rad), or
+  std::string sunTracker;             // a sun tracker's angle
+  int trackerAxis = 0;                // 0-based
+  control::ContinuousDriveParameters continuous;
+  control::OnOffDriveParameters onOffParameters;
+  double samplePeriod = 0;
+  SourcePosition at;
+};
+
+/// [control]
+struct ControlSpec {
+  std::vector<ReactionJetsSpec> reactionJets;
+  std::vector<CmgSpec> cmgs;
+  std::vector<SunTrackerSpec> sunTrackers;
+  std::vector<ArrayDriveSpec> arrayDrives;
+  SourcePosition at;
+  bool empty() const {
+    return reactionJets.empty() && cmgs.empty() && sunTrackers.empty() && arrayDrives.empty();
+  }
+};
+
 /// Which modes of a component to retain: its stored selection, all of them, or a list of
 /// 1-based mode numbers.
 struct ModeChoice {
@@ -206,6 +297,12 @@ struct Scenario {
   std::vector<ForceSpec> forces;
   InitialSpec initial;
   std::vector<InternalLoadsSpec> internalLoads;
+  // Control sections
+  std::optional<OrbitSpec> orbit;
+  std::optional<AttitudeReferenceSpec> attitudeReference;
+  ControlSpec control;
+  /// Any of [orbit], [attitude_reference], [control]: the run closes a ControlLoop.
+  bool hasControl() const { return orbit || attitudeReference || !control.empty(); }
 };
 
 /// Reads and checks a scenario file (no database is opened). Throws ScenarioError.

@@ -3,6 +3,7 @@
 #include "solve/ResultsFile.hpp"
 
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,6 +25,33 @@ std::string joined(const std::vector<std::string>& v, const char* sep) {
   std::string s;
   for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;
   return s;
+}
+
+/// Units of a control signal in the run's unit system (the orbit's lengths are SI).
+std::string unitsOf(SignalKind kind, const synth::Units& u) {
+  const std::string torque = u.force + "*" + u.length;
+  switch (kind) {
+  case SignalKind::Angle:
+    return "rad";
+  case SignalKind::AngularRate:
+    return "rad/" + u.time;
+  case SignalKind::Torque:
+  case SignalKind::Energy:
+    return torque;
+  case SignalKind::TorqueRate:
+    return torque + "/" + u.time;
+  case SignalKind::Force:
+    return u.force;
+  case SignalKind::Impulse:
+    return u.force + "*" + u.time;
+  case SignalKind::AngularMomentum:
+    return torque + "*" + u.time;
+  case SignalKind::Length:
+    return "m";
+  case SignalKind::Dimensionless:
+    break;
+  }
+  return "1";
 }
 
 /// Series built column by column from the results at each output time.
@@ -106,6 +134,33 @@ struct SeriesBuilder {
       add(b + "/moment", xyz, u.force + "*" + u.length,
           [&, f](auto k, auto c) { return snap(k).forces[f].moment[c]; });
     }
+  }
+
+  /// The control loop's signals, /control/<system>/<signal> (one column each), its torque on
+  /// the station and the orbit's position.
+  void control(const synth::Units& u, const ControlLoop& loop) {
+    std::size_t i = 0; // index in controlSignals: systems, trackers, orbit
+    const auto group = [&](const std::string& name, const std::vector<SignalInfo>& signals) {
+      std::set<std::string> written;
+      for (std::size_t k = 0; k < signals.size(); ++k) {
+        std::string n = signals[k].name;
+        while (!written.insert(n).second) n += "_2"; // a state named as an output
+        add("/control/" + name + "/" + n, {n}, unitsOf(signals[k].kind, u),
+            [this, i, k](auto t, auto) {
+              return snap(t).controlSignals[i][static_cast<Eigen::Index>(k)];
+            });
+      }
+      ++i;
+    };
+    for (std::size_t k = 0; k < loop.systemCount(); ++k) group(loop.systemName(k), loop.signals(k));
+    for (std::size_t k = 0; k < loop.trackerCount(); ++k)
+      group(loop.trackerName(k), loop.trackerSignals(k));
+    if (loop.hasOrbit())
+      group("orbit", {{"position_x", SignalKind::Length},
+                      {"position_y", SignalKind::Length},
+                      {"position_z", SignalKind::Length}});
+    add("/control/torque", {"x", "y", "z"}, u.force + "*" + u.length,
+        [this](auto t, auto c) { return snap(t).controlTorque[c]; });
   }
 
   std::vector<SeriesTable> finish() {
@@ -198,17 +253,18 @@ std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const Si
     Eigen::MatrixXd v(nt, m.rows());
     for (Eigen::Index k = 0; k < nt; ++k) {
       const Eigen::VectorXd X = generalizedCoordinates(sys, y(k));
-      v.row(k) =
-          internalLoads(m, X, y(k).tail(sys.nu()), snap(k).acceleration, appliedForces(snap(k)))
-              .transpose();
+      v.row(k) = internalLoads(m, X, y(k).segment(nq, sys.nu()), snap(k).acceleration,
+                               appliedForces(snap(k)))
+                     .transpose();
     }
     add("/internal_loads/" + m.name, numbered("load", m.rows()), "",
         [&](auto k, auto c) { return v(k, c); });
   }
+  if (setup.loop) b.control(u, *setup.loop);
   CoupledSystem& mut = const_cast<CoupledSystem&>(sys); // the invariants re-evaluate M
   Eigen::MatrixXd inv(nt, 7);
   for (Eigen::Index k = 0; k < nt; ++k) {
-    const CoupledSystem::Invariants i = mut.invariants(y(k));
+    const CoupledSystem::Invariants i = mut.invariants(y(k).head(sys.stateSize()));
     inv.row(k) << i.energy, i.linearMomentum.transpose(), i.angularMomentumCm.transpose();
   }
   add("/invariants/energy", {"energy"}, F + "*" + L, [&](auto k, auto) { return inv(k, 0); });
@@ -237,6 +293,14 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
         {static_cast<std::uint64_t>(s.values.rows()), static_cast<std::uint64_t>(s.values.cols())},
         s.units);
     w.attribute(s.path, "columns", joined(s.columns, " "));
+  }
+  if (!r.events.empty()) { // not a series: one row per located switching event
+    std::vector<double> v;
+    for (const SimulationEvent& e : r.events)
+      v.insert(v.end(),
+               {e.time, static_cast<double>(e.function), static_cast<double>(e.direction)});
+    w.dataset("/control/events", v, {r.events.size(), 3}, setup.units.time);
+    w.attribute("/control/events", "columns", std::string("time function direction"));
   }
   w.attribute("/", "format", std::string("flexdyn-results"));
   w.attribute("/", "kind", std::string("simulate"));

@@ -1,6 +1,7 @@
 #include "solve/SimulationSetup.hpp"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -53,6 +54,21 @@ void fill(Eigen::VectorXd& y, Eigen::Index offset, const std::vector<double>& v,
   for (Eigen::Index i = 0; i < n; ++i) y[offset + i] = v[static_cast<std::size_t>(i)];
 }
 
+/// A station grid on a flexible station, none on a rigid one (`rigidHint`: what to give instead).
+void checkStationGrid(const synth::ComponentModes* sc, Eigen::Index stationModes,
+                      const std::optional<std::int64_t>& grid, const SourcePosition& at,
+                      const std::string& key, const std::string& what,
+                      const std::string& rigidHint) {
+  if (grid) {
+    if (!sc) throw ScenarioError(at, key, "the station is rigid and has no grids: " + rigidHint);
+    if (!hasGrid(*sc, *grid))
+      throw ScenarioError(
+          at, key, "grid " + std::to_string(*grid) + " is not in station component " + sc->name);
+  } else if (stationModes > 0) {
+    throw ScenarioError(at, key, what + " on a flexible station must be at a grid");
+  }
+}
+
 /// The structural [load] (a step) and every [[force]], on the station (`sc`: its component, null
 /// for a rigid one).
 std::vector<StationForce> buildForces(const Scenario& s, const synth::ComponentModes* sc,
@@ -60,14 +76,7 @@ std::vector<StationForce> buildForces(const Scenario& s, const synth::ComponentM
   std::vector<StationForce> forces;
   auto checkGrid = [&](const std::optional<std::int64_t>& grid, const SourcePosition& at,
                        const std::string& key) {
-    if (grid) {
-      if (!sc) throw ScenarioError(at, key, "the station is rigid and has no grids: give point");
-      if (!hasGrid(*sc, *grid))
-        throw ScenarioError(
-            at, key, "grid " + std::to_string(*grid) + " is not in station component " + sc->name);
-    } else if (stationModes > 0) {
-      throw ScenarioError(at, key, "a force on a flexible station must be at a grid");
-    }
+    checkStationGrid(sc, stationModes, grid, at, key, "a force", "give point");
   };
   if (s.load) {
     const LoadSpec& l = *s.load;
@@ -106,6 +115,121 @@ std::vector<StationForce> buildForces(const Scenario& s, const synth::ComponentM
   }
 
   return forces;
+}
+
+/// The structure's inertia about its centre of mass at rest, S axes: the rotational block of
+/// M(restState) (about O_S) moved to the centre of mass.
+Eigen::Matrix3d structureInertia(CoupledSystem& sys) {
+  const Eigen::VectorXd y = sys.restState();
+  const Eigen::Matrix3d about0 = sys.massMatrix(y).block<3, 3>(3, 3);
+  const Eigen::Vector3d c = sys.centreOfMass(y); // R_o = 0, C_0 = I
+  return about0 -
+         sys.totalMass() * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+}
+
+/// [orbit], [attitude_reference] and [control]'s systems around `sys` (docs/scenario.md
+/// "Control systems"): the sun trackers first (the drives name them), then the jets, the CMGs
+/// and the drives in file order.
+std::unique_ptr<ControlLoop> buildControlLoop(const Scenario& s, CoupledSystem& sys,
+                                              const synth::ComponentModes* sc) {
+  Guidance g;
+  if (s.orbit) {
+    g.orbit.emplace(s.orbit->elements, s.orbit->earth);
+    g.epochJulianDate = s.orbit->epochJulianDate;
+    g.earthRadius = s.orbit->earth.radius;
+  }
+  if (s.attitudeReference) {
+    if (s.attitudeReference->lvlh)
+      g.reference = std::make_shared<control::LvlhHold>(*g.orbit);
+    else
+      g.reference = std::make_shared<control::InertialHold>(s.attitudeReference->orientation);
+  }
+  auto loop = std::make_unique<ControlLoop>(sys, std::move(g));
+  const Eigen::Index ns = sys.stationModeCount();
+  // The loop's and the structure's wiring errors (std::invalid_argument) at the section.
+  const auto wire = [](const SourcePosition& at, const std::string& key, auto&& add) {
+    try {
+      add();
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(at, key, e.what());
+    }
+  };
+  const auto sensorAt = [&](const std::optional<std::int64_t>& grid, const SourcePosition& at,
+                            const std::string& key) {
+    checkStationGrid(sc, ns, grid, at, key + ".sensor_grid", "an attitude sensor",
+                     "leave out sensor_grid (the station's axes)");
+    return AttitudeSensor{grid};
+  };
+  const auto appendageIndex = [&](const std::string& name) {
+    std::size_t j = 0;
+    while (sys.appendageName(j) != name) ++j; // the reader checked the name
+    return j;
+  };
+  const ControlSpec& c = s.control;
+
+  std::map<std::string, int> trackers;
+  for (std::size_t i = 0; i < c.sunTrackers.size(); ++i) {
+    const SunTrackerSpec& t = c.sunTrackers[i];
+    wire(t.at, "control.sun_tracker[" + std::to_string(i + 1) + "]", [&] {
+      trackers[t.name] = loop->addSunTracker(t.name, appendageIndex(t.appendage), t.arrayNormal);
+    });
+  }
+  for (std::size_t i = 0; i < c.reactionJets.size(); ++i) {
+    const ReactionJetsSpec& r = c.reactionJets[i];
+    const std::string key = "control.reaction_jets[" + std::to_string(i + 1) + "]";
+    const AttitudeSensor sensor = sensorAt(r.sensorGrid, r.sensorGridAt, key);
+    std::vector<JetMount> mounts;
+    for (std::size_t k = 0; k < r.mounts.size(); ++k) {
+      const JetMountSpec& m = r.mounts[k];
+      const std::string jet = key + ".jet[" + std::to_string(k + 1) + "]";
+      checkStationGrid(sc, ns, m.grid, m.gridAt, jet + (m.grid ? ".grid" : ".point"), "a jet",
+                       "give point");
+      mounts.push_back({m.grid, m.point, m.direction});
+    }
+    wire(r.at, key,
+         [&] { loop->addReactionJets(r.name, r.parameters, sensor, mounts, r.samplePeriod); });
+  }
+  std::optional<Eigen::Matrix3d> inertia;
+  for (std::size_t i = 0; i < c.cmgs.size(); ++i) {
+    const CmgSpec& m = c.cmgs[i];
+    const std::string key = "control.cmg[" + std::to_string(i + 1) + "]";
+    const AttitudeSensor sensor = sensorAt(m.sensorGrid, m.sensorGridAt, key);
+    checkStationGrid(sc, ns, m.grid, m.gridAt, key + ".grid", "the CMG's torque",
+                     "leave out grid (the torque acts on the station as a whole)");
+    control::SimplifiedCmgParameters p = m.parameters;
+    for (std::size_t k = 0; k < p.channels.size(); ++k) {
+      control::CmgChannel& ch = p.channels[k];
+      if (ch.inertia > 0) continue;
+      if (!inertia) inertia = structureInertia(sys);
+      ch.inertia = (*inertia)(ch.axis, ch.axis);
+      if (!(ch.inertia > 0))
+        throw ScenarioError(m.channelAt[k], key + ".channel[" + std::to_string(k + 1) + "]",
+                            "the structure has no inertia about this axis: give inertia");
+    }
+    wire(m.at, key, [&] { loop->addCmg(m.name, p, sensor, m.grid, m.samplePeriod); });
+  }
+  for (std::size_t i = 0; i < c.arrayDrives.size(); ++i) {
+    const ArrayDriveSpec& d = c.arrayDrives[i];
+    const std::string key = "control.array_drive[" + std::to_string(i + 1) + "]";
+    DriveCommand command;
+    if (!d.sunTracker.empty()) {
+      command.tracker = trackers.at(d.sunTracker);
+      command.trackerAxis = d.trackerAxis;
+    } else if (d.commandAngle) {
+      command.angle = ForceHistory(StepForce{*d.commandAngle, 0.0});
+    } else {
+      command.angle = ForceHistory::parse(d.command, s.file.parent_path()); // checked when read
+    }
+    const std::size_t j = appendageIndex(d.appendage);
+    wire(d.at, key, [&] {
+      if (d.onOff)
+        loop->addOnOffDrive(d.name, d.onOffParameters, j, d.axis, std::move(command));
+      else
+        loop->addContinuousDrive(d.name, d.continuous, j, d.axis, std::move(command),
+                                 d.samplePeriod);
+    });
+  }
+  return loop;
 }
 
 std::vector<std::string> databasesOf(const Scenario& s) {
@@ -385,6 +509,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
          "retained modes of " + name);
   }
   out.initialState = y;
+  if (s.hasControl()) out.loop = buildControlLoop(s, sys, sc);
 
   integrationOptions(s, out);
 
@@ -427,6 +552,13 @@ SimulationSetup buildSimulation(const Scenario& s) {
     out.internalLoads.push_back(std::move(lm));
   }
   return out;
+}
+
+SimulationResult simulate(SimulationSetup& setup) {
+  if (setup.spinning) return simulate(*setup.spinning, setup.initialState, setup.options);
+  if (setup.loop)
+    return simulate(*setup.loop, setup.loop->initialState(0, setup.initialState), setup.options);
+  return simulate(*setup.system, setup.initialState, setup.options);
 }
 
 } // namespace flexdyn::solve

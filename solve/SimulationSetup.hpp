@@ -6,6 +6,7 @@
 // and the key.
 
 #include "solve/ArtificialGravitySystem.hpp"
+#include "solve/ControlLoop.hpp"
 #include "solve/CoupledSystem.hpp"
 #include "solve/InteractionLoads.hpp"
 #include "solve/Scenario.hpp"
@@ -20,9 +21,12 @@ namespace flexdyn::solve {
 /// A scenario with [spin] builds the artificial-G case (solve/ArtificialGravitySystem.hpp):
 /// `spinning` is set and `system` is null; the rigid station, fixed appendages with complex modes
 /// at the spin, forces at station points, the steady spin (plus [spin]
-/// initial_rate_perturbation) as the initial state, CVODE only.
+/// initial_rate_perturbation) as the initial state, CVODE only. A zero-G scenario with [orbit],
+/// [attitude_reference] or [control] closes `loop` around `system` (docs/scenario.md "Control
+/// systems"); `initialState` is then the structure's, the controllers' come from the loop.
 struct SimulationSetup {
   std::unique_ptr<CoupledSystem> system;             // zero G
+  std::unique_ptr<ControlLoop> loop;                 // zero G with control systems
   std::unique_ptr<ArtificialGravitySystem> spinning; // artificial G ([spin])
   Eigen::Vector3d spin = Eigen::Vector3d::Zero();    // artificial G: omega_n, S axes
   Eigen::VectorXd initialState;
@@ -37,5 +41,10 @@ struct SimulationSetup {
 /// Throws ScenarioError. Needs a [simulation] table (duration). With [spin], the artificial-G
 /// case: every key that the spinning station does not take is an error naming it.
 SimulationSetup buildSimulation(const Scenario& scenario);
+
+/// Runs a set-up: the spinning station, the control loop (from loop->initialState(0,
+/// initialState): the results' states carry the controllers' after the structure's) or the
+/// structure alone.
+SimulationResult simulate(SimulationSetup& setup);
 
 } // namespace flexdyn::solve

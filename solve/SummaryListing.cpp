@@ -44,9 +44,12 @@ void attitudeRows(std::ostream& out, const synth::Units& u, double t, const Eige
   out << row("SPACECRAFT EULER 321 (DEG)", e) << row("SPACECRAFT QUATERNION", y.segment<4>(3));
 }
 
-/// Applied forces and the interaction loads by both methods (station axes).
-template <class Name> void interactionRows(std::ostream& out, const Snapshot& s, Name&& name) {
+/// Applied forces and the interaction loads by both methods (station axes); with control
+/// systems their torque on the station first.
+template <class Name>
+void interactionRows(std::ostream& out, const Snapshot& s, Name&& name, bool control = false) {
   out << "\n TORQUES AND FORCES (STATION AXES)        FX/TX           FY/TY           FZ/TZ\n";
+  if (control) out << row("CONTROL SYSTEM TORQUE", s.controlTorque);
   for (std::size_t f = 0; f < s.forces.size(); ++f)
     out << row("DSTURB FORCE " + std::to_string(f + 1), s.forces[f].force)
         << row("DSTURB TORQUE " + std::to_string(f + 1), s.forces[f].moment);
@@ -153,12 +156,13 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const 
     modes(sys.stationName(), 6, sys.stationModeCount());
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       modes(sys.appendageName(j), sys.modeOffset(j), sys.modeCount(j));
-    interactionRows(out, s, [&](std::size_t j) { return sys.appendageName(j); });
+    interactionRows(
+        out, s, [&](std::size_t j) { return sys.appendageName(j); }, setup.loop != nullptr);
     sectionRows(out, s, sys);
-    bool drives = false;
+    bool drives = false; // hinge torques: histories, drive outputs and held hinges' constraints
     for (std::size_t j = 0; j < sys.appendageCount(); ++j)
       if (sys.hingeCount(j) > 0) {
-        if (!drives) out << " DRIVER CONTRL TORQUE\n";
+        if (!drives) out << " DRIVER CONTROL TORQUE (HINGE AXES)\n";
         drives = true;
         out << row(sys.appendageName(j), s.hingeTorques[j]);
       }

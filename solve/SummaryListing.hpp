@@ -3,7 +3,9 @@
 // interaction analysis"): at a chosen interval, the attitude (Euler 3-2-1 angles and
 // quaternion, hinge angles), body and hinge rates, position, velocity and acceleration, the
 // modal response (ETA, ETADOT, ETADDOT of every mode), applied forces and torques, interaction
-// forces and torques at each interface (both methods, station axes) and the drive torques. A
+// forces and torques at each interface (both methods, station axes), the control systems'
+// torque on the station (CONTROL SYSTEM TORQUE, with [control]) and the hinge torques of each
+// hinged appendage (DRIVER CONTROL TORQUE: histories, drives, held hinges). A
 // spinning station's (artificial G) lists its attitude, rates (and their departure from the
 // spin), position, velocity, acceleration, every pair's Z1, Z2, forces and interaction loads.
 

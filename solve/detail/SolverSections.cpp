@@ -10,21 +10,6 @@ namespace flexdyn::solve::detail {
 
 namespace {
 
-/// A list of numbers (or one number when `scalarOk`).
-std::vector<double> numbers(TableReader& t, std::string_view k, bool scalarOk = false) {
-  const toml::node* n = t.find(k);
-  if (!n) return {};
-  if (scalarOk && (n->is_integer() || n->is_floating_point()))
-    return {asNumber(*n, t.key(k), t.file())};
-  const auto* a = n->as_array();
-  if (!a)
-    t.fail(k, scalarOk ? "expected a number or a list of numbers" : "expected a list of numbers");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < a->size(); ++i)
-    out.push_back(asNumber(*a->get(i), t.key(k) + "[" + std::to_string(i + 1) + "]", t.file()));
-  return out;
-}
-
 std::vector<std::int64_t> integers(TableReader& t, std::string_view k) {
   const toml::node* n = t.find(k);
   if (!n) return {};
@@ -36,13 +21,6 @@ std::vector<std::int64_t> integers(TableReader& t, std::string_view k) {
   return out;
 }
 
-double positive(TableReader& t, std::string_view k, double fallback, bool zeroOk = false) {
-  const auto v = t.optionalNumber(k);
-  if (!v) return fallback;
-  if (!(*v > 0) && !(zeroOk && *v == 0)) t.fail(k, zeroOk ? "must be >= 0" : "must be > 0");
-  return *v;
-}
-
 std::vector<double> damping(TableReader& t, SourcePosition& at) {
   at = t.at("damping");
   std::vector<double> g = numbers(t, "damping", true);
@@ -51,7 +29,8 @@ std::vector<double> damping(TableReader& t, SourcePosition& at) {
   return g;
 }
 
-/// Every history parses (ForceHistory grammar); CSV paths relative to the scenario's folder.
+} // namespace
+
 void checkHistory(TableReader& t, std::string_view k, const std::string& spec,
                   const std::filesystem::path& base, const SourcePosition& at) {
   try {
@@ -61,21 +40,16 @@ void checkHistory(TableReader& t, std::string_view k, const std::string& spec,
   }
 }
 
-std::vector<TableReader> tables(TableReader& t, std::string_view k) {
-  std::vector<TableReader> out;
-  const toml::node* n = t.find(k);
-  if (!n) return out;
-  const auto* arr = n->as_array();
-  if (!arr || !arr->is_array_of_tables())
-    throw ScenarioError(positionOf(n->source(), t.file()), t.key(k),
-                        "expected [[" + t.key(k) + "]] tables");
-  for (std::size_t i = 0; i < arr->size(); ++i)
-    out.emplace_back(*arr->get(i)->as_table(), t.key(k) + "[" + std::to_string(i + 1) + "]",
-                     t.file());
-  return out;
+void readGridOrPoint(TableReader& t, std::optional<std::int64_t>& grid,
+                     std::optional<Eigen::Vector3d>& point, SourcePosition& at,
+                     const std::string& missing) {
+  const bool g = t.has("grid"), p = t.has("point");
+  if (g && p) t.fail("point", "give grid or point, not both");
+  if (!g && !p) throw ScenarioError(t.at(), t.path(), missing);
+  at = t.at(g ? "grid" : "point");
+  grid = t.optionalInteger("grid");
+  point = t.optionalVector3("point");
 }
-
-} // namespace
 
 void readStationSolverKeys(TableReader& t, StationSpec& s) {
   s.damping = damping(t, s.dampingAt);
@@ -226,15 +200,9 @@ void readSolverSections(TableReader& top, Scenario& s) {
       if (*k < 0) t->fail("mass_update_steps", "must be >= 0 (0: every evaluation)");
       m.massUpdateSteps = *k;
     }
-    if (const toml::node* n = t->find("include_motion_dependent_terms")) {
-      const auto* b = n->as_boolean();
-      if (!b) t->fail("include_motion_dependent_terms", "expected true or false");
-      m.motionDependentTerms = b->get();
-    }
-    if (const toml::node* n = t->find("include_spin_stiffening")) {
-      const auto* b = n->as_boolean();
-      if (!b) t->fail("include_spin_stiffening", "expected true or false");
-      m.spinStiffening = b->get();
+    m.motionDependentTerms = t->optionalBoolean("include_motion_dependent_terms").value_or(false);
+    if (const auto stiffening = t->optionalBoolean("include_spin_stiffening")) {
+      m.spinStiffening = *stiffening;
       m.spinStiffeningAt = t->at("include_spin_stiffening");
       if (m.spinStiffening && !m.motionDependentTerms)
         t->fail("include_spin_stiffening",
@@ -248,14 +216,8 @@ void readSolverSections(TableReader& top, Scenario& s) {
   for (TableReader& t : tables(top, "force")) {
     ForceSpec f;
     f.at = t.at();
-    const bool grid = t.has("grid"), point = t.has("point");
-    if (grid && point) t.fail("point", "give grid or point, not both");
-    if (!grid && !point)
-      throw ScenarioError(f.at, t.path(),
-                          "grid (a station grid) or point (rigid station) is required");
-    f.gridAt = t.at(grid ? "grid" : "point");
-    f.grid = t.optionalInteger("grid");
-    f.point = t.optionalVector3("point");
+    readGridOrPoint(t, f.grid, f.point, f.gridAt,
+                    "grid (a station grid) or point (rigid station) is required");
     if (auto axes = t.optionalString("axes")) {
       if (*axes != "station" && *axes != "inertial")
         t.fail("axes", "'" + *axes + "': expected \"station\" or \"inertial\"");
@@ -279,14 +241,7 @@ void readSolverSections(TableReader& top, Scenario& s) {
     i.position = t->optionalVector3("position").value_or(Eigen::Vector3d::Zero());
     i.velocity = t->optionalVector3("velocity").value_or(Eigen::Vector3d::Zero());
     i.rate = t->optionalVector3("rate").value_or(Eigen::Vector3d::Zero());
-    if (t->has("attitude")) {
-      const std::vector<double> q = numbers(*t, "attitude");
-      if (q.size() != 4) t->fail("attitude", "expected a quaternion [w, x, y, z]");
-      const Eigen::Vector4d v(q[0], q[1], q[2], q[3]);
-      if (std::abs(v.norm() - 1.0) > 1e-6)
-        t->fail("attitude", "not a unit quaternion (|q| = " + std::to_string(v.norm()) + ")");
-      i.attitude = v.normalized();
-    }
+    if (const auto q = optionalUnitQuaternion(*t, "attitude")) i.attitude = *q;
     i.stationModesAt = t->at("station_modes");
     i.stationModes = numbers(*t, "station_modes");
     i.stationModeRatesAt = t->at("station_mode_rates");

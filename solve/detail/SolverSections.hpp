@@ -16,4 +16,13 @@ void readAppendageSolverKeys(TableReader& t, AppendageSpec& a);
 /// The top-level solver sections.
 void readSolverSections(TableReader& top, Scenario& s);
 
+/// ScenarioError at `at` for key `k` unless `spec` parses (ForceHistory grammar; CSV paths
+/// relative to `base`, the scenario's folder).
+void checkHistory(TableReader& t, std::string_view k, const std::string& spec,
+                  const std::filesystem::path& base, const SourcePosition& at);
+/// A station grid or point (exactly one of them) and where it is; `missing` when neither.
+void readGridOrPoint(TableReader& t, std::optional<std::int64_t>& grid,
+                     std::optional<Eigen::Vector3d>& point, SourcePosition& at,
+                     const std::string& missing);
+
 } // namespace flexdyn::solve::detail

@@ -145,6 +145,13 @@ std::optional<std::int64_t> TableReader::optionalInteger(std::string_view k) {
   return asInteger(*n, key(k), file_);
 }
 
+std::optional<bool> TableReader::optionalBoolean(std::string_view k) {
+  const toml::node* n = find(k);
+  if (!n) return std::nullopt;
+  if (const auto* b = n->as_boolean()) return b->get();
+  failNode(*n, key(k), file_, std::string("expected true or false, found ") + typeName(*n));
+}
+
 std::optional<Eigen::Vector3d> TableReader::optionalVector3(std::string_view k) {
   const toml::node* n = find(k);
   if (!n) return std::nullopt;
@@ -171,6 +178,51 @@ void TableReader::finish() const {
     if (!known_.count(k.str()))
       throw ScenarioError(positionOf(k.source(), file_), key(k.str()), "unknown key");
   }
+}
+
+std::vector<double> numbers(TableReader& t, std::string_view k, bool scalarOk) {
+  const toml::node* n = t.find(k);
+  if (!n) return {};
+  if (scalarOk && (n->is_integer() || n->is_floating_point()))
+    return {asNumber(*n, t.key(k), t.file())};
+  const auto* a = n->as_array();
+  if (!a)
+    t.fail(k, scalarOk ? "expected a number or a list of numbers" : "expected a list of numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a->size(); ++i)
+    out.push_back(asNumber(*a->get(i), t.key(k) + "[" + std::to_string(i + 1) + "]", t.file()));
+  return out;
+}
+
+double positive(TableReader& t, std::string_view k, double fallback, bool zeroOk) {
+  const auto v = t.optionalNumber(k);
+  if (!v) return fallback;
+  if (!(*v > 0) && !(zeroOk && *v == 0)) t.fail(k, zeroOk ? "must be >= 0" : "must be > 0");
+  return *v;
+}
+
+std::optional<Eigen::Vector4d> optionalUnitQuaternion(TableReader& t, std::string_view k) {
+  if (!t.has(k)) return std::nullopt;
+  const std::vector<double> q = numbers(t, k);
+  if (q.size() != 4) t.fail(k, "expected a quaternion [w, x, y, z]");
+  const Eigen::Vector4d v(q[0], q[1], q[2], q[3]);
+  if (std::abs(v.norm() - 1.0) > 1e-6)
+    t.fail(k, "not a unit quaternion (|q| = " + std::to_string(v.norm()) + ")");
+  return v.normalized();
+}
+
+std::vector<TableReader> tables(TableReader& t, std::string_view k) {
+  std::vector<TableReader> out;
+  const toml::node* n = t.find(k);
+  if (!n) return out;
+  const auto* arr = n->as_array();
+  if (!arr || !arr->is_array_of_tables())
+    throw ScenarioError(positionOf(n->source(), t.file()), t.key(k),
+                        "expected [[" + t.key(k) + "]] tables");
+  for (std::size_t i = 0; i < arr->size(); ++i)
+    out.emplace_back(*arr->get(i)->as_table(), t.key(k) + "[" + std::to_string(i + 1) + "]",
+                     t.file());
+  return out;
 }
 
 } // namespace flexdyn::solve::detail

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <toml++/toml.h>
+#include <vector>
 
 namespace flexdyn::solve::detail {
 
@@ -49,6 +50,7 @@ public:
   double number(std::string_view k);
   std::optional<double> optionalNumber(std::string_view k);
   std::optional<std::int64_t> optionalInteger(std::string_view k);
+  std::optional<bool> optionalBoolean(std::string_view k);
   std::optional<Eigen::Vector3d> optionalVector3(std::string_view k);
   std::optional<Eigen::Matrix3d> optionalMatrix3(std::string_view k);
   /// A sub-table (inline or not); ScenarioError if `k` holds another type.
@@ -62,5 +64,14 @@ private:
   std::string path_, file_;
   std::set<std::string, std::less<>> known_;
 };
+
+/// A list of numbers (or one number when `scalarOk`); empty when `k` is absent.
+std::vector<double> numbers(TableReader& t, std::string_view k, bool scalarOk = false);
+/// An optional number that must be > 0 (or >= 0 with `zeroOk`); `fallback` when absent.
+double positive(TableReader& t, std::string_view k, double fallback, bool zeroOk = false);
+/// A unit quaternion [w, x, y, z] (|q| = 1 to 1e-6; normalised), if `k` is present.
+std::optional<Eigen::Vector4d> optionalUnitQuaternion(TableReader& t, std::string_view k);
+/// The [[k]] tables of `t`, named "<t>.k[i]"; none when `k` is absent.
+std::vector<TableReader> tables(TableReader& t, std::string_view k);
 
 } // namespace flexdyn::solve::detail

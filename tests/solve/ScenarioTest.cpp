@@ -6,6 +6,8 @@
 #include "synth/ComponentModeBuilder.hpp"
 #include "synth/ModalDatabase.hpp"
 
+#include "ScenarioErrors.hpp"
+
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -68,10 +70,9 @@ protected:
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
-  static std::string replace(std::string text, const std::string& from, const std::string& to) {
-    const auto p = text.find(from);
-    EXPECT_NE(p, std::string::npos) << from;
-    return text.replace(p, from.size(), to);
+  static std::string replace(const std::string& text, const std::string& from,
+                             const std::string& to) {
+    return test::replaced(text, from, to);
   }
 
   /// Reads and builds `text`; expects a ScenarioError at the first occurrence of `at` (line and
@@ -79,30 +80,8 @@ protected:
   void expectError(const std::string& text, const std::string& key, const std::string& at,
                    const std::string& message) {
     const fs::path file = dir_ / "case.toml";
-    int line = 1, column = 1;
-    const auto p = text.find(at);
-    ASSERT_NE(p, std::string::npos) << at;
-    for (std::size_t i = 0; i < p; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    try {
-      solve::buildStructure(solve::parseScenario(text, file));
-      ADD_FAILURE() << "no error for " << key;
-    } catch (const solve::ScenarioError& e) {
-      EXPECT_EQ(e.file(), file.string());
-      EXPECT_EQ(e.key(), key) << e.what();
-      EXPECT_EQ(e.line(), line) << e.what();
-      EXPECT_EQ(e.column(), column) << e.what();
-      EXPECT_NE(e.message().find(message), std::string::npos) << e.what();
-      const std::string prefix =
-          file.string() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
-      EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
-    }
+    test::expectScenarioError([&] { solve::buildStructure(solve::parseScenario(text, file)); },
+                              text, file.string(), key, at, message);
   }
 
   static fs::path dir_;

@@ -69,7 +69,7 @@ protected:
 
   /// A coupled-solver-like results file: time, one appendage's loads by both methods, an
   /// attitude quaternion, hinge angles and modal coordinates (no units on the latter); with
-  /// `control`, a wobble damper's gimbal angle and torque.
+  /// `control`, a wobble damper's gimbal angle, rate and torque, the loop's torque and events.
   fs::path writeResults(const std::string& name = "run.h5", bool control = false) {
     const fs::path file = dir_ / name;
     Writer w(file);
@@ -102,7 +102,11 @@ protected:
     w.dataset("/grids/displacement", grid, {hsize_t(nt), 2, 6}, "ft");
     if (control) {
       w.dataset("/control/wobble_damper/gimbal_angle", h, {hsize_t(nt)}, "rad");
+      w.dataset("/control/wobble_damper/gimbal_rate", h, {hsize_t(nt)}, "rad/s");
       w.dataset("/control/wobble_damper/torque", f, {hsize_t(nt), 3}, "lbf*ft");
+      w.dataset("/control/torque", f, {hsize_t(nt), 3}, "lbf*ft");
+      std::vector<double> events(3 * nt, 1.0); // as many rows as /time, still no history
+      w.dataset("/control/events", events, {hsize_t(nt), 3}, "s");
     }
     return file;
   }
@@ -196,9 +200,13 @@ TEST_F(PlotCommand, ControlDrawsEveryControlSystemHistory) {
   Result r = runFlexdyn(
       "plot " + file.string() + " --what control --format svg --out " + out.string(), dir_);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(fs::exists(out / "control_wobble_damper_gimbal_angle.svg"));
-  EXPECT_TRUE(fs::exists(out / "control_wobble_damper_torque.svg"));
+  // One figure per system, a panel per unit (angle, rate, torque), and the loop's torque.
+  EXPECT_TRUE(fs::exists(out / "control_wobble_damper.svg"));
+  EXPECT_TRUE(fs::exists(out / "control_torque.svg"));
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 2);
+  const std::string svg = slurp(out / "control_wobble_damper.svg");
+  for (const char* label : {"[rad]", "[rad/s]", "[lbf*ft]", "gimbal_angle", "gimbal_rate"})
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
   // A run without control systems says so, and writes nothing.
   r = runFlexdyn("plot " + writeResults().string() + " --what control --out none", dir_);
   EXPECT_NE(r.status, 0);

@@ -1,5 +1,6 @@
 #include "Gnuplot.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -72,6 +73,9 @@ WorkDirectory::~WorkDirectory() {
 
 void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
                 const fs::path& gnuplot, const fs::path& work, const std::string& stem) {
+  std::vector<PlotPanel> panels;
+  if (!plot.curves.empty()) panels.push_back({plot.ylabel, plot.curves});
+  panels.insert(panels.end(), plot.panels.begin(), plot.panels.end());
   const fs::path data = work / (stem + ".dat");
   if (!fs::exists(data)) { // one data file serves both formats
     std::ofstream d(data);
@@ -79,10 +83,11 @@ void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
     for (size_t i = 0; i < plot.x->size(); ++i) {
       std::snprintf(buf, sizeof buf, "%.10g", (*plot.x)[i]);
       d << buf;
-      for (const PlotCurve& c : plot.curves) {
-        std::snprintf(buf, sizeof buf, " %.10g", c.y[i]);
-        d << buf;
-      }
+      for (const PlotPanel& p : panels)
+        for (const PlotCurve& c : p.curves) {
+          std::snprintf(buf, sizeof buf, " %.10g", c.y[i]);
+          d << buf;
+        }
       d << '\n';
     }
     if (!d.flush()) throw std::runtime_error(data.string() + ": cannot write");
@@ -90,17 +95,27 @@ void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
   const bool png = format == PlotFormat::Png;
   const fs::path script = work / (stem + (png ? ".png.gp" : ".svg.gp"));
   {
+    const std::string size =
+        "size 1000," + std::to_string(std::max<size_t>(600, 250 * panels.size()));
     std::ofstream g(script);
-    g << (png ? "set terminal pngcairo noenhanced size 1000,600 font 'Sans,10'\n"
-              : "set terminal svg noenhanced size 1000,600 dynamic font 'Sans,10'\n")
+    g << (png ? "set terminal pngcairo noenhanced " + size + " font 'Sans,10'\n"
+              : "set terminal svg noenhanced " + size + " dynamic font 'Sans,10'\n")
       << "set output " << quoted(output.string()) << "\n"
-      << "set title " << quoted(plot.title) << "\n"
-      << "set xlabel " << quoted(plot.xlabel) << "\nset ylabel " << quoted(plot.ylabel) << "\n"
-      << "set grid\nset key outside right top\nset autoscale xfix\nplot ";
-    for (size_t c = 0; c < plot.curves.size(); ++c)
-      g << (c ? ", " : "") << quoted(data.string()) << " using 1:" << c + 2
-        << " with lines lw 1.5 title " << quoted(plot.curves[c].title);
-    g << "\nunset output\n";
+      << (panels.size() > 1 ? "set multiplot layout " + std::to_string(panels.size()) + ",1 title "
+                            : std::string("set title "))
+      << quoted(plot.title) << "\nset grid\nset key outside right top\nset autoscale xfix\n"
+      << (panels.size() > 1 ? "set lmargin at screen 0.1\nset rmargin at screen 0.78\n" : "");
+    size_t column = 2;
+    for (size_t k = 0; k < panels.size(); ++k) {
+      g << "set xlabel " << quoted(k + 1 == panels.size() ? plot.xlabel : "") << "\nset ylabel "
+        << quoted(panels[k].ylabel) << "\nplot ";
+      for (size_t c = 0; c < panels[k].curves.size(); ++c, ++column)
+        g << (c ? ", " : "") << quoted(data.string()) << " using 1:" << column
+          << " with lines lw 1.5 title " << quoted(panels[k].curves[c].title);
+      g << "\n";
+    }
+    if (panels.size() > 1) g << "unset multiplot\n";
+    g << "unset output\n";
     if (!g.flush()) throw std::runtime_error(script.string() + ": cannot write");
   }
   const fs::path err = work / (stem + ".err");

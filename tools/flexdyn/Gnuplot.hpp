@@ -20,10 +20,18 @@ struct PlotCurve {
   std::vector<double> y; // one value per sample of the plot's x
 };
 
+/// A panel of a figure: its y label and its curves, against the figure's x.
+struct PlotPanel {
+  std::string ylabel;
+  std::vector<PlotCurve> curves;
+};
+
+/// One panel (ylabel, curves) and any further `panels` stacked below it, sharing x.
 struct Plot {
   std::string title, xlabel, ylabel;
   const std::vector<double>* x = nullptr;
   std::vector<PlotCurve> curves;
+  std::vector<PlotPanel> panels;
 };
 
 enum class PlotFormat { Png, Svg };

@@ -7,7 +7,8 @@
 //   attitude  /states/... whose name has "attitude", "quaternion", "euler" or "rate"
 //   hinges    /states/... whose name has "hinge" or "theta"
 //   modes     /states/... whose name has "mode", "modal" or "xi"
-//   control   every /control/<system>/... history (the wobble damper's gimbal and torque)
+//   control   one figure per control system (/control/<system>/...: its signals against time,
+//             a panel per unit), and /control/torque (not /control/events)
 //   --datasets /a,/b   any [nt] or [nt,k] dataset; /a[i] one column, /a[i,j] a [nt,m,n] slice
 //   campbell  a modal database's campbell/ tables: frequency against spin rate, with the
 //             1x and 2x spin lines (flexdyn modes --spin-rates)
@@ -151,23 +152,54 @@ public:
             return name.find(k) != std::string::npos;
           }))
         continue;
-      solve::ResultsSeries s = r_.read(path);
-      if (s.dims.empty() || s.dims[0] != r_.time().size() || s.dims.size() > 2) continue;
+      auto s = history(path);
+      if (!s) continue;
       taken.insert(path);
-      dataset(std::move(s), {});
+      dataset(std::move(*s), {});
     }
     return figures.size() - before;
   }
 
-  /// Every history of the control systems (/control/<system>/...).
+  /// One figure per control system, /control/<system>/... (a panel per unit), and each history
+  /// directly under /control (the loop's torque); /control/events is no history.
   size_t control() {
     const size_t before = figures.size();
-    for (const std::string& path : r_.datasets("/control")) {
-      solve::ResultsSeries s = r_.read(path);
-      if (s.dims.empty() || s.dims[0] != r_.time().size() || s.dims.size() > 2) continue;
-      dataset(std::move(s), {});
+    for (const std::string& path : r_.datasets("/control"))
+      if (path.find('/', std::string("/control/").size()) == std::string::npos &&
+          path != "/control/events")
+        if (auto s = history(path)) dataset(std::move(*s), {});
+    for (const std::string& system : r_.groups("/control")) {
+      Named f;
+      f.stem = "control_" + fileStem(system);
+      f.plot.title = title_ + ": control system " + system;
+      std::map<std::string, size_t> panelOfUnits;
+      for (const std::string& path : r_.datasets("/control/" + system)) {
+        const auto s = history(path);
+        if (!s) continue;
+        const std::string units = unitLabel(s->units, path, noted_);
+        const auto [it, fresh] = panelOfUnits.emplace(units, f.plot.panels.size());
+        if (fresh) f.plot.panels.push_back({units, {}});
+        const std::string name = path.substr(path.rfind('/') + 1);
+        const std::uint64_t k = s->dims.size() == 2 ? s->dims[1] : 1;
+        for (std::uint64_t c = 0; c < k; ++c) {
+          PlotCurve curve;
+          curve.title =
+              k == 1 ? name
+                     : name + " " + (s->columns.size() == k ? s->columns[c] : std::to_string(c));
+          for (size_t i = 0; i < r_.time().size(); ++i) curve.y.push_back(s->values[i * k + c]);
+          f.plot.panels[it->second].curves.push_back(std::move(curve));
+        }
+      }
+      if (!f.plot.panels.empty()) add(std::move(f));
     }
     return figures.size() - before;
+  }
+
+  /// The dataset at `path` if it is a history ([nt] or [nt,k]).
+  std::optional<solve::ResultsSeries> history(const std::string& path) const {
+    solve::ResultsSeries s = r_.read(path);
+    if (s.dims.empty() || s.dims[0] != r_.time().size() || s.dims.size() > 2) return std::nullopt;
+    return s;
   }
 
   /// One dataset (with an optional index selection) against /time.

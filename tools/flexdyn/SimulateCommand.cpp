@@ -1,6 +1,7 @@
 // flexdyn simulate SCENARIO.toml --out RESULTS.h5: the coupled rigid + flexible time-domain
 // solve (solve/Simulation.hpp) with interaction loads, progress on stderr, atomic output; with
-// [spin] in the scenario the spinning station (artificial G, solve/ArtificialGravitySystem.hpp).
+// [spin] in the scenario the spinning station (artificial G, solve/ArtificialGravitySystem.hpp);
+// with [control] (or [orbit], [attitude_reference]) the structure in its control loop.
 #include "AtomicOutput.hpp"
 #include "Options.hpp"
 
@@ -45,9 +46,7 @@ int runSimulate(const std::vector<std::string>& args) {
                    100.0 * fraction, t, setup.units.time.c_str(),
                    std::chrono::duration<double>(now - start).count());
     };
-  const solve::SimulationResult res =
-      setup.spinning ? solve::simulate(*setup.spinning, setup.initialState, setup.options)
-                     : solve::simulate(*setup.system, setup.initialState, setup.options);
+  const solve::SimulationResult res = solve::simulate(setup);
   if (res.status != solve::SimulationStatus::Success)
     throw std::runtime_error(scenario.file.string() + ": " + res.message);
 
