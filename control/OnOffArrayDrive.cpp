@@ -26,7 +26,7 @@ OnOffArrayDrive::OnOffArrayDrive(const OnOffDriveParameters& p) : p_(p) {
 }
 
 std::vector<std::string> OnOffArrayDrive::stateNames() const {
-  if (p_.T_L > 0) return {"motor_torque"};
+  if (p_.T_L > 0) return {"lagged_motor_torque"};
   return {};
 }
 

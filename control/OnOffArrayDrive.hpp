@@ -36,7 +36,7 @@
 //
 // Signals. Inputs: theta_c, theta, theta_dot (rad, rad/s, relative to the station), T_h
 // (torque). Outputs: array_torque (T_A = T_m + T_f), motor_torque (T_m), friction_torque (T_f),
-// locked (1 stuck, 0 slipping). States: motor_torque (only with T_L > 0). Switching functions:
+// locked (1 stuck, 0 slipping). States: lagged_motor_torque (only with T_L > 0). Switching functions:
 //   g0 = |e| - theta_eps (motor off; rising: on)  or  d e (motor on towards d; falling: off),
 //   g1 = K_F - |T_h - T_m| (stuck; falling: slip) or  s theta_dot (slipping; falling: stop).
 

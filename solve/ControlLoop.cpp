@@ -94,6 +94,13 @@ ControlLoop::~ControlLoop() = default;
 
 std::size_t ControlLoop::systemCount() const { return systems_.size(); }
 const std::string& ControlLoop::systemName(std::size_t i) const { return systems_.at(i)->name; }
+std::string ControlLoop::eventName(int function) const {
+  for (const auto& s : systems_)
+    if (function >= s->g0 && function < s->g0 + s->ng)
+      return s->name + "." + std::to_string(function - s->g0);
+  return std::to_string(function);
+}
+
 const std::vector<SignalInfo>& ControlLoop::signals(std::size_t i) const {
   return systems_.at(i)->signals;
 }
@@ -502,10 +509,15 @@ void ControlLoop::onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& 
 
 std::vector<double> ControlLoop::breakpoints(double duration) const {
   std::vector<double> b = sys_.forceBreakpoints();
-  for (const auto& s : systems_)
+  for (const auto& s : systems_) {
+    if (s->command.tracker < 0) { // a drive's command history: its steps and corners
+      const std::vector<double> c = s->command.angle.breakpoints();
+      b.insert(b.end(), c.begin(), c.end());
+    }
     if (const double T = s->block->samplePeriod(); T > 0)
       for (long k = 1; static_cast<double>(k) * T < duration; ++k)
         b.push_back(static_cast<double>(k) * T);
+  }
   std::sort(b.begin(), b.end());
   b.erase(std::unique(b.begin(), b.end()), b.end());
   return b;

@@ -86,7 +86,6 @@ struct Guidance {
   std::optional<control::BrouwerLyddane> orbit;
   double epochJulianDate = 2451545.0; ///< t = 0 (TT), for the Sun
   double timeScale = 1;               ///< seconds per time unit of the run
-  double earthRadius = 6378137.0;     ///< the orbit's length unit (shadow)
 };
 
 /// Physical kind of a recorded signal (units from the run's unit system).
@@ -142,11 +141,14 @@ public:
   /// y' = F(t, y), the controllers' outputs applied; no heap allocation.
   EvaluationStatus derivatives(double t, const double* y, double* ydot);
   int eventCount() const { return ng_; }
+  /// "<system>.<k>": switching function k of that system's block (its header lists them).
+  std::string eventName(int function) const;
   EvaluationStatus events(double t, const double* y, double* g);
   /// Each block's mode change at an event; a hinge that sticks is held (its speed zeroed) and
   /// one that slips released.
   void onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& crossed);
-  /// The structure's force breakpoints and the discrete blocks' sample times up to `duration`.
+  /// The structure's force breakpoints, the drives' command-history breakpoints and the discrete
+  /// blocks' sample times up to `duration`.
   std::vector<double> breakpoints(double duration) const;
   /// At a breakpoint: the discrete blocks whose sample time it is take their sample.
   void atBreakpoint(double t, Eigen::VectorXd& y);

@@ -301,6 +301,11 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
                {e.time, static_cast<double>(e.function), static_cast<double>(e.direction)});
     w.dataset("/control/events", v, {r.events.size(), 3}, setup.units.time);
     w.attribute("/control/events", "columns", std::string("time function direction"));
+    if (setup.loop) { // what each function index is: "<system>.<k>", space-separated
+      std::vector<std::string> names;
+      for (int i = 0; i < setup.loop->eventCount(); ++i) names.push_back(setup.loop->eventName(i));
+      w.attribute("/control/events", "functions", joined(names, " "));
+    }
   }
   w.attribute("/", "format", std::string("flexdyn-results"));
   w.attribute("/", "kind", std::string("simulate"));

@@ -136,7 +136,6 @@ std::unique_ptr<ControlLoop> buildControlLoop(const Scenario& s, CoupledSystem& 
   if (s.orbit) {
     g.orbit.emplace(s.orbit->elements, s.orbit->earth);
     g.epochJulianDate = s.orbit->epochJulianDate;
-    g.earthRadius = s.orbit->earth.radius;
   }
   if (s.attitudeReference) {
     if (s.attitudeReference->lvlh)
