@@ -1,0 +1,256 @@
+// flexdyn peaks RESULTS.h5 [--path P]... [--from T0] [--to T1] [--csv FILE]: the largest
+// |value| of every column of a results file's time histories, its sign, time and units.
+#include "AtomicOutput.hpp"
+#include "Options.hpp"
+
+#include "solve/ResultsReader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+namespace flexdyn::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "flexdyn peaks RESULTS.h5 [--path P]... [--from T0] [--to T1] [--csv FILE]\n\n"
+    "The largest |value| of each column of each time history (a float dataset with one row per\n"
+    "/time sample) of a `flexdyn simulate` or `flexdyn transient` results file: the peak, its\n"
+    "signed value, the time of its first occurrence and the dataset's units, as a table on\n"
+    "stdout and, with --csv, as CSV (path,column,peak,signed,time,units). Columns are named by\n"
+    "the dataset's `columns` attribute (else 0, 1, ..); a [nt, n, m] dataset's by i:j (0-based,\n"
+    "j by name when `columns` names the last dimension), a [nt] dataset's by its name.\n"
+    "Without --path: every time history (not /time or /control/events). A NaN or infinite\n"
+    "value in the window is an error.";
+
+/// Datasets that may have one row per /time sample but are no histories: the time axis and
+/// the switching events, one row per event (docs/schema.md).
+const std::set<std::string> kNotHistories{"/time", "/control/events"};
+
+struct Peak {
+  std::string path, column, units;
+  double peak = 0, value = 0, time = 0;
+};
+
+/// Shortest text that reads back as exactly v.
+std::string exact(double v) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+std::string brief(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+/// A CSV field, quoted when it holds a comma, quote or line break.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+/// "/a/b" for "a/b/", "/a/b" or "/a//b"; "/" for the root.
+std::string normalized(const std::string& path) {
+  std::string out;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '/');)
+    if (!part.empty()) out += "/" + part;
+  return out.empty() ? "/" : out;
+}
+
+/// Label of column `k` (offset in a row) of a [nt, ...] dataset.
+std::string columnLabel(const solve::ResultsSeries& s, std::uint64_t k) {
+  if (s.dims.size() == 1)
+    return s.columns.size() == 1 ? s.columns[0] : s.path.substr(s.path.rfind('/') + 1);
+  std::string label;
+  for (size_t d = s.dims.size() - 1; d >= 1; --d) {
+    const std::uint64_t i = k % s.dims[d];
+    k /= s.dims[d];
+    const bool named = d + 1 == s.dims.size() && s.columns.size() == s.dims[d];
+    label = (named ? s.columns[i] : std::to_string(i)) + (label.empty() ? "" : ":" + label);
+  }
+  return label;
+}
+
+class PeakFinder {
+public:
+  PeakFinder(const solve::ResultsReader& r, double from, double to) : r_(r) {
+    const std::vector<double>& t = r.time();
+    for (size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= from && t[i] <= to) {
+        if (first_ == last_) first_ = i;
+        last_ = i + 1;
+      }
+    if (first_ == last_)
+      throw std::runtime_error(r.file().string() + ": /time: no sample in the window [" +
+                               brief(from) + ", " + brief(to) + "] (the file spans " +
+                               brief(t.front()) + " .. " + brief(t.back()) + ")");
+  }
+
+  size_t first() const { return first_; }
+  size_t last() const { return last_; }
+
+  /// Peaks of the dataset or of every time history under the group `path`; throws if there
+  /// are none. A dataset seen before is skipped.
+  void add(const std::string& path) {
+    const std::string where = r_.file().string() + ": " + path;
+    if (r_.hasDataset(path)) {
+      if (kNotHistories.count(path)) throw std::runtime_error(where + ": is not a time history");
+      const solve::ResultsSeries s = r_.read(path);
+      if (!isHistory(s))
+        throw std::runtime_error(where + ": not a time history (" + shape(s) + ", /time has " +
+                                 std::to_string(r_.time().size()) + " samples)");
+      if (seen_.insert(path).second) addSeries(s);
+      return;
+    }
+    const std::vector<std::string> paths = r_.datasets(path);
+    if (paths.empty()) throw std::runtime_error(where + ": no such dataset or group");
+    size_t histories = 0;
+    for (const std::string& p : paths) {
+      if (kNotHistories.count(p)) continue;
+      std::optional<solve::ResultsSeries> s;
+      try {
+        s = r_.read(p);
+      } catch (const solve::ResultsReadError& e) {
+        // Index tables (/grids/id, /spc_forces/dofs) are integers: not histories.
+        if (std::string_view(e.what()).ends_with("is not of floating-point type")) continue;
+        throw;
+      }
+      if (!isHistory(*s)) continue;
+      ++histories;
+      if (seen_.insert(p).second) addSeries(*s);
+    }
+    if (histories == 0) throw std::runtime_error(where + ": holds no time history");
+  }
+
+  std::vector<Peak> peaks;
+
+private:
+  bool isHistory(const solve::ResultsSeries& s) const {
+    return !s.dims.empty() && s.dims[0] == r_.time().size();
+  }
+
+  static std::string shape(const solve::ResultsSeries& s) {
+    std::string d;
+    for (std::uint64_t n : s.dims) d += (d.empty() ? "" : ",") + std::to_string(n);
+    return "[" + d + "]";
+  }
+
+  void addSeries(const solve::ResultsSeries& s) {
+    const std::uint64_t stride = s.values.size() / s.dims[0];
+    const std::vector<double>& t = r_.time();
+    for (std::uint64_t c = 0; c < stride; ++c) {
+      Peak p{s.path, columnLabel(s, c), s.units};
+      p.peak = -1;
+      for (size_t i = first_; i < last_; ++i) {
+        const double v = s.values[i * stride + c];
+        if (!std::isfinite(v))
+          throw std::runtime_error(r_.file().string() + ": " + s.path + ": column " + p.column +
+                                   " is " + (std::isnan(v) ? "NaN" : "infinite") +
+                                   " at t = " + brief(t[i]));
+        if (std::abs(v) > p.peak) {
+          p.peak = std::abs(v);
+          p.value = v;
+          p.time = t[i];
+        }
+      }
+      peaks.push_back(std::move(p));
+    }
+  }
+
+  const solve::ResultsReader& r_;
+  size_t first_ = 0, last_ = 0; // the window's samples [first_, last_)
+  std::set<std::string> seen_;
+};
+
+std::string csvText(const std::vector<Peak>& peaks) {
+  std::string csv = "path,column,peak,signed,time,units\n";
+  for (const Peak& p : peaks)
+    csv += csvField(p.path) + "," + csvField(p.column) + "," + exact(p.peak) + "," +
+           exact(p.value) + "," + exact(p.time) + "," + csvField(p.units) + "\n";
+  return csv;
+}
+
+void printTable(std::ostream& out, const std::vector<Peak>& peaks, const std::string& timeUnits) {
+  std::vector<std::vector<std::string>> rows{
+      {"path", "column", "peak", "signed",
+       "time" + (timeUnits.empty() ? "" : " [" + timeUnits + "]"), "units"}};
+  for (const Peak& p : peaks)
+    rows.push_back({p.path, p.column, brief(p.peak), brief(p.value), brief(p.time),
+                    p.units.empty() ? "-" : p.units});
+  std::vector<size_t> width(rows[0].size(), 0);
+  for (const auto& row : rows)
+    for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  for (const auto& row : rows) {
+    std::string line;
+    for (size_t c = 0; c < row.size(); ++c) {
+      const std::string pad(width[c] - row[c].size(), ' ');
+      const bool number = c >= 2 && c <= 4; // right-aligned
+      line += (c ? "  " : "") + (number ? pad + row[c] : row[c] + (c + 1 < row.size() ? pad : ""));
+    }
+    out << line << '\n';
+  }
+}
+
+} // namespace
+
+int runPeaks(const std::vector<std::string>& args) {
+  po::options_description desc("options");
+  desc.add_options()("results", po::value<std::string>()->required(), "results file (HDF5)")(
+      "path", po::value<std::vector<std::string>>(),
+      "a dataset, or a group for every time history under it (repeatable; default: all)")(
+      "from", po::value<double>(), "window start T0 (inclusive; default: the first sample)")(
+      "to", po::value<double>(), "window end T1 (inclusive; default: the last sample)")(
+      "csv", po::value<std::string>(), "also write the peaks as CSV to FILE");
+  po::positional_options_description pos;
+  pos.add("results", 1);
+  po::variables_map vm;
+  if (!parseOptions(kUsage, desc, pos, args, vm)) return 0;
+
+  const double inf = std::numeric_limits<double>::infinity();
+  const double from = vm.count("from") ? vm["from"].as<double>() : -inf,
+               to = vm.count("to") ? vm["to"].as<double>() : inf;
+  for (const char* o : {"from", "to"})
+    if (vm.count(o) && !std::isfinite(vm[o].as<double>()))
+      throw UsageError{std::string("--") + o + " must be a finite time"};
+  if (from > to) throw UsageError{"--from " + brief(from) + " is after --to " + brief(to)};
+
+  const solve::ResultsReader reader(vm["results"].as<std::string>());
+  PeakFinder finder(reader, from, to);
+  const std::vector<std::string> paths =
+      vm.count("path") ? vm["path"].as<std::vector<std::string>>() : std::vector<std::string>{"/"};
+  for (const std::string& p : paths) finder.add(normalized(p));
+
+  if (vm.count("csv")) {
+    const std::string out = vm["csv"].as<std::string>();
+    const std::string text = csvText(finder.peaks);
+    writeAtomically(out, [&](const std::filesystem::path& tmp) {
+      std::ofstream f(tmp);
+      f << text;
+      if (!f.flush()) throw std::runtime_error(out + ": cannot write");
+    });
+    std::cerr << "flexdyn peaks: wrote " << out << '\n';
+  }
+  const std::vector<double>& t = reader.time();
+  std::cout << reader.file().string() << ": peaks over t = " << brief(t[finder.first()]) << " .. "
+            << brief(t[finder.last() - 1])
+            << (reader.timeUnits().empty() ? "" : " " + reader.timeUnits()) << " ("
+            << finder.last() - finder.first()
+            << (finder.last() - finder.first() == 1 ? " sample)\n" : " samples)\n");
+  printTable(std::cout, finder.peaks, reader.timeUnits());
+  return 0;
+}
+
+} // namespace flexdyn::cli
