@@ -72,28 +72,35 @@ struct ControlLoop::Tracker {
   control::Illumination light;
   Eigen::Vector3d sun = Eigen::Vector3d::UnitX(); // station axes
   double pointing = 0;                            // actual normal to the Sun, rad
+  double branch = 0;                              // the second angle's root, chosen at the start
+  bool startPointed = false;
   std::vector<SignalInfo> signals;
 };
 
 ControlLoop::ControlLoop(CoupledSystem& structure, Guidance guidance)
     : sys_(structure), guidance_(std::move(guidance)), ny_(structure.stateSize()) {
   if (!guidance_.reference)
-    guidance_.reference =
-        std::make_shared<control::InertialHold>(Eigen::Quaterniond::Identity());
+    guidance_.reference = std::make_shared<control::InertialHold>(Eigen::Quaterniond::Identity());
   if (!(guidance_.timeScale > 0) || !std::isfinite(guidance_.timeScale))
     throw ControlLoopError("guidance: the time scale must be > 0");
   if (guidance_.orbit)
-    for (int a = 0; a < 3; ++a) orbitSignals_.push_back({std::string("position_") + kAxis[a],
-                                                         SignalKind::Length});
+    for (int a = 0; a < 3; ++a)
+      orbitSignals_.push_back({std::string("position_") + kAxis[a], SignalKind::Length});
   position_.setZero();
   velocity_.setZero();
+  sunRateInertial_.setZero();
+  sunPosition_ = Eigen::Vector3d::UnitX();
   ydWork_ = Eigen::VectorXd::Zero(ny_);
 }
 
 ControlLoop::~ControlLoop() = default;
 
-std::size_t ControlLoop::systemCount() const { return systems_.size(); }
-const std::string& ControlLoop::systemName(std::size_t i) const { return systems_.at(i)->name; }
+std::size_t ControlLoop::systemCount() const {
+  return systems_.size();
+}
+const std::string& ControlLoop::systemName(std::size_t i) const {
+  return systems_.at(i)->name;
+}
 std::string ControlLoop::eventName(int function) const {
   for (const auto& s : systems_)
     if (function >= s->g0 && function < s->g0 + s->ng)
@@ -104,8 +111,12 @@ std::string ControlLoop::eventName(int function) const {
 const std::vector<SignalInfo>& ControlLoop::signals(std::size_t i) const {
   return systems_.at(i)->signals;
 }
-std::size_t ControlLoop::trackerCount() const { return trackers_.size(); }
-const std::string& ControlLoop::trackerName(std::size_t i) const { return trackers_.at(i)->name; }
+std::size_t ControlLoop::trackerCount() const {
+  return trackers_.size();
+}
+const std::string& ControlLoop::trackerName(std::size_t i) const {
+  return trackers_.at(i)->name;
+}
 const std::vector<SignalInfo>& ControlLoop::trackerSignals(std::size_t i) const {
   return trackers_.at(i)->signals;
 }
@@ -115,7 +126,8 @@ void ControlLoop::addSystem(std::unique_ptr<System> s) {
     if (o->name == s->name) throw ControlLoopError("control system " + s->name + ": defined twice");
   s->x0 = ny_ + nx_;
   s->nb = s->block->stateCount();
-  const bool drive = s->kind == System::Kind::ContinuousDrive || s->kind == System::Kind::OnOffDrive;
+  const bool drive =
+      s->kind == System::Kind::ContinuousDrive || s->kind == System::Kind::OnOffDrive;
   s->nx = s->nb + (s->kind == System::Kind::OnOffDrive ? 2 : drive ? 1 : 0);
   s->g0 = ng_;
   s->ng = s->block->switchCount();
@@ -125,12 +137,15 @@ void ControlLoop::addSystem(std::unique_ptr<System> s) {
   s->crossed.assign(static_cast<std::size_t>(s->ng), 0);
   for (const std::string& n : s->block->stateNames()) s->signals.push_back({n, kindOf(n)});
   if (drive) s->signals.push_back({"motor_work", SignalKind::Energy});
-  if (s->kind == System::Kind::OnOffDrive) s->signals.push_back({"friction_work", SignalKind::Energy});
+  if (s->kind == System::Kind::OnOffDrive)
+    s->signals.push_back({"friction_work", SignalKind::Energy});
   for (const std::string& n : s->block->outputNames()) s->signals.push_back({n, kindOf(n)});
   nx_ += s->nx;
   ng_ += s->ng;
   gWork_.assign(static_cast<std::size_t>(ng_), 0.0);
-  jx_ = jf0_ = jf1_ = Eigen::VectorXd::Zero(nx_);
+  jf0_ = jf1_ = Eigen::VectorXd::Zero(nx_);
+  q0_ = q1_ = Eigen::VectorXd::Zero(sys_.nu());
+  yWork_ = Eigen::VectorXd::Zero(ny_ + nx_);
   systems_.push_back(std::move(s));
 }
 
@@ -165,7 +180,8 @@ void ControlLoop::addReactionJets(std::string name, control::ReactionJetParamete
     own.push_back({std::string("attitude_error_") + kAxis[a], SignalKind::Angle});
     own.push_back({std::string("rate_error_") + kAxis[a], SignalKind::AngularRate});
   }
-  for (int a = 0; a < 3; ++a) own.push_back({std::string("torque_") + kAxis[a], SignalKind::Torque});
+  for (int a = 0; a < 3; ++a)
+    own.push_back({std::string("torque_") + kAxis[a], SignalKind::Torque});
   s->signals = own;
   addSystem(std::move(s));
 }
@@ -209,16 +225,16 @@ Eigen::Index hingeSpeed(const CoupledSystem& sys, std::size_t j, Eigen::Index ax
 
 void ControlLoop::addContinuousDrive(std::string name,
                                      control::ContinuousDriveParameters parameters,
-                                     std::size_t appendage, Eigen::Index axis,
-                                     DriveCommand command, double samplePeriod) {
+                                     std::size_t appendage, Eigen::Index axis, DriveCommand command,
+                                     double samplePeriod) {
   auto s = std::make_unique<System>();
   s->kind = System::Kind::ContinuousDrive;
   s->name = std::move(name);
   const std::string who = "control system " + s->name;
   s->hinge = hingeSpeed(sys_, appendage, axis, who);
   try {
-    s->block = sampled(std::make_unique<control::ContinuousArrayDrive>(parameters), samplePeriod,
-                       s->name);
+    s->block =
+        sampled(std::make_unique<control::ContinuousArrayDrive>(parameters), samplePeriod, s->name);
   } catch (const control::ContinuousArrayDriveError& e) {
     throw ControlLoopError(who + ": " + e.what());
   }
@@ -263,7 +279,7 @@ void ControlLoop::addOnOffDrive(std::string name, control::OnOffDriveParameters 
 }
 
 int ControlLoop::addSunTracker(std::string name, std::size_t appendage,
-                               const Eigen::Vector3d& arrayNormal) {
+                               const Eigen::Vector3d& arrayNormal, bool startPointed) {
   const std::string who = "sun tracker " + name;
   if (!guidance_.orbit) throw ControlLoopError(who + ": needs an [orbit]");
   if (appendage >= sys_.appendageCount()) throw ControlLoopError(who + ": no such appendage");
@@ -286,6 +302,7 @@ int ControlLoop::addSunTracker(std::string name, std::size_t appendage,
   t->name = std::move(name);
   t->appendage = appendage;
   t->hinge = sys_.hingeOffset(appendage);
+  t->startPointed = startPointed;
   for (int a = 0; a < 3; ++a)
     t->signals.push_back({std::string("sun_") + kAxis[a], SignalKind::Dimensionless});
   t->signals.push_back({"command_1", SignalKind::Angle});
@@ -296,26 +313,44 @@ int ControlLoop::addSunTracker(std::string name, std::size_t appendage,
   return static_cast<int>(trackers_.size()) - 1;
 }
 
+control::AttitudeState ControlLoop::reference(double t) const {
+  control::AttitudeState r = guidance_.reference->at(t * guidance_.timeScale);
+  r.angularVelocity *= guidance_.timeScale; // rad per time unit
+  return r;
+}
+
 void ControlLoop::guide(double t, const double* y) {
-  const double ts = t * guidance_.timeScale; // seconds from the epoch
-  reference_ = guidance_.reference->at(ts);
-  reference_.angularVelocity *= guidance_.timeScale; // rad per time unit
-  if (!guidance_.orbit) return;
-  const control::OrbitState o = guidance_.orbit->state(ts);
-  position_ = o.position;
-  velocity_ = o.velocity;
+  if (t != guidedTime_) { // what depends on t alone, once per time (Newton iterations repeat t)
+    guidedTime_ = t;
+    reference_ = reference(t);
+    if (guidance_.orbit) {
+      const double ts = t * guidance_.timeScale; // seconds from the epoch
+      const control::OrbitState o = guidance_.orbit->state(ts);
+      position_ = o.position;
+      velocity_ = o.velocity;
+      if (!trackers_.empty()) {
+        const control::SunPosition sp =
+            control::sunPosition(guidance_.epochJulianDate + ts / 86400.0);
+        sunPosition_ = sp.distance * sp.direction;
+        sunInertial_ = (sunPosition_ - position_).normalized();
+        sunRateInertial_ = sp.directionRate * guidance_.timeScale;
+        const double Re = guidance_.orbit->earth().radius;
+        for (auto& tr : trackers_) tr->light = control::earthShadow(position_, sunPosition_, Re);
+      }
+    }
+  }
   if (trackers_.empty()) return;
-  const control::SunPosition sp = control::sunPosition(guidance_.epochJulianDate + ts / 86400.0);
-  const Eigen::Vector3d sun = sp.distance * sp.direction;
-  sunInertial_ = (sun - position_).normalized();
   const Eigen::Matrix3d C0 = CoupledSystem::attitude(y); // the sun sensor sees the attitude
+  const double* w = y + sys_.nq() + 3;                   // the station's body rate
   for (auto& tr : trackers_) {
     tr->sun = C0.transpose() * sunInertial_;
+    // d s_S / dt = C_0^T d s_N / dt - omega x s_S (the Sun's own motion and the station's turn)
+    const Eigen::Vector3d sunRate =
+        C0.transpose() * sunRateInertial_ - Eigen::Vector3d(w[0], w[1], w[2]).cross(tr->sun);
     const Eigen::Vector2d now(y[tr->hinge + 1], y[tr->hinge + 2]);
-    tr->command = tr->tracker.command(tr->sun, Eigen::Vector3d::Zero(), now);
+    tr->command = tr->tracker.command(tr->sun, sunRate, Eigen::Vector2d(now[0], tr->branch));
     const Eigen::Vector3d n = tr->tracker.arrayNormal(now);
     tr->pointing = std::atan2(n.cross(tr->sun).norm(), n.dot(tr->sun));
-    tr->light = control::earthShadow(position_, sun, guidance_.orbit->earth().radius);
   }
 }
 
@@ -327,7 +362,8 @@ void ControlLoop::sense(double t, const double* y) {
     attitude |= s->kind == System::Kind::Jets || s->kind == System::Kind::Cmg;
   Eigen::Vector3d e = Eigen::Vector3d::Zero(), w(u[3], u[4], u[5]), wRel = w;
   if (attitude) { // e: the rotation vector of C_SB = (C_BI C_0)^T (the commanded axes in S)
-    const Eigen::Matrix3d Csb = (reference_.inertialToBody * CoupledSystem::attitude(y)).transpose();
+    const Eigen::Matrix3d Csb =
+        (reference_.inertialToBody * CoupledSystem::attitude(y)).transpose();
     const Eigen::AngleAxisd aa(Csb);
     e = aa.angle() * aa.axis();
     wRel -= Csb * reference_.angularVelocity;
@@ -359,16 +395,14 @@ void ControlLoop::sense(double t, const double* y) {
     }
     case System::Kind::ContinuousDrive:
     case System::Kind::OnOffDrive:
-      s.commanded = s.command.tracker >= 0
-                        ? trackers_[static_cast<std::size_t>(s.command.tracker)]
-                              ->command.angles[s.command.trackerAxis]
-                        : s.command.angle(t);
+      s.commanded = s.command.tracker >= 0 ? trackers_[static_cast<std::size_t>(s.command.tracker)]
+                                                 ->command.angles[s.command.trackerAxis]
+                                           : s.command.angle(t);
       s.u[0] = s.commanded;
       s.u[1] = y[s.hinge + 1];
       s.u[2] = u[s.hinge];
       if (s.kind == System::Kind::OnOffDrive)
-        s.u[control::OnOffArrayDrive::HoldingTorque] =
-            sys_.holdingTorque(s.appendage, s.axis);
+        s.u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s.appendage, s.axis);
       break;
     }
   }
@@ -411,6 +445,16 @@ Eigen::VectorXd ControlLoop::initialState(double t0, const Eigen::VectorXd& ys) 
   for (auto& s : systems_)
     if (s->kind == System::Kind::OnOffDrive)
       sys_.holdHinge(s->appendage, s->axis, y[nq + s->hinge] == 0.0);
+  for (auto& tr : trackers_) tr->branch = y[tr->hinge + 2];
+  guide(t0, y.data());
+  for (auto& tr : trackers_) { // the root nearest the hinges' angles at the start, kept
+    tr->branch = tr->command.angles[1];
+    if (!tr->startPointed) continue;
+    for (int k = 0; k < 2; ++k) {
+      y[tr->hinge + 1 + k] = tr->command.angles[k];
+      y[nq + tr->hinge + k] = tr->command.rates[k];
+    }
+  }
   guide(t0, y.data());
   sense(t0, y.data());
   actuate(t0, y.data());
@@ -428,29 +472,35 @@ Eigen::VectorXd ControlLoop::initialState(double t0, const Eigen::VectorXd& ys) 
   return y;
 }
 
+void ControlLoop::blockRates(double t, const double* y, double* xdot) const {
+  for (const auto& s : systems_) {
+    double* xd = xdot + (s->x0 - ny_);
+    if (s->nb > 0) s->block->derivatives(t, y + s->x0, s->u.data(), xd);
+    const double rate = s->u.size() > 2 ? s->u[2] : 0.0;
+    switch (s->kind) { // the drives' work: torque times the hinge rate
+    case System::Kind::ContinuousDrive:
+      xd[s->nb] = s->out[control::ContinuousArrayDrive::ArrayTorque] * rate;
+      break;
+    case System::Kind::OnOffDrive:
+      xd[s->nb] = s->out[control::OnOffArrayDrive::MotorTorque] * rate;
+      xd[s->nb + 1] = s->out[control::OnOffArrayDrive::FrictionTorque] * rate;
+      break;
+    default:
+      break;
+    }
+  }
+}
+
 EvaluationStatus ControlLoop::derivatives(double t, const double* y, double* ydot) {
   guide(t, y);
   sense(t, y);
   actuate(t, y);
   const EvaluationStatus st = sys_.derivatives(t, y, ydot);
   if (st != EvaluationStatus::Ok) return st;
-  for (auto& s : systems_) {
+  for (auto& s : systems_)
     if (s->kind == System::Kind::OnOffDrive)
       s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
-    if (s->nb > 0) s->block->derivatives(t, y + s->x0, s->u.data(), ydot + s->x0);
-    const double rate = s->u.size() > 2 ? s->u[2] : 0.0;
-    switch (s->kind) { // the drives' work: torque times the hinge rate
-    case System::Kind::ContinuousDrive:
-      ydot[s->x0 + s->nb] = s->out[control::ContinuousArrayDrive::ArrayTorque] * rate;
-      break;
-    case System::Kind::OnOffDrive:
-      ydot[s->x0 + s->nb] = s->out[control::OnOffArrayDrive::MotorTorque] * rate;
-      ydot[s->x0 + s->nb + 1] = s->out[control::OnOffArrayDrive::FrictionTorque] * rate;
-      break;
-    default:
-      break;
-    }
-  }
+  blockRates(t, y, ydot + ny_);
   for (Eigen::Index i = ny_; i < ny_ + nx_; ++i)
     if (!std::isfinite(ydot[i])) return EvaluationStatus::NonFinite;
   return EvaluationStatus::Ok;
@@ -588,24 +638,51 @@ EvaluationStatus ControlLoop::snapshot(double t, const Eigen::VectorXd& y, Snaps
   return EvaluationStatus::Ok;
 }
 
-void ControlLoop::stateJacobian(double t, const double* y, Eigen::MatrixXd& J) {
+void ControlLoop::jacobians(double t, const double* y, double c, Eigen::MatrixXd& J,
+                            Eigen::MatrixXd& B, Eigen::MatrixXd& F) {
+  const Eigen::Index nq = sys_.nq(), nu = sys_.nu();
   J.setZero(nx_, nx_);
-  guide(t, y);
-  sense(t, y);
-  Eigen::VectorXd &x = jx_, &f0 = jf0_, &f1 = jf1_;
-  x = Eigen::Map<const Eigen::VectorXd>(y + ny_, nx_);
-  for (auto& s : systems_) { // the work states are quadratures: no columns
-    if (s->nb == 0) continue;
-    const Eigen::Index o = s->x0 - ny_;
-    s->block->derivatives(t, x.data() + o, s->u.data(), f0.data() + o);
-    for (int i = 0; i < s->nb; ++i) {
-      const double xi = x[o + i], d = 1e-7 * std::max(1.0, std::abs(xi));
-      x[o + i] = xi + d;
-      s->block->derivatives(t, x.data() + o, s->u.data(), f1.data() + o);
-      x[o + i] = xi;
-      J.block(o, o + i, s->nb, 1) = (f1.segment(o, s->nb) - f0.segment(o, s->nb)) / d;
-    }
+  B.setZero(nu, nx_);
+  F.setZero(nx_, nu);
+  Eigen::VectorXd& w = yWork_;
+  w = Eigen::Map<const Eigen::VectorXd>(y, ny_ + nx_);
+  const auto evaluate = [&](Eigen::VectorXd& xdot, Eigen::VectorXd& Q) {
+    guide(t, w.data());
+    sense(t, w.data());
+    actuate(t, w.data());
+    blockRates(t, w.data(), xdot.data());
+    Q = sys_.controlForce();
+  };
+  evaluate(jf0_, q0_);
+  for (Eigen::Index i = 0; i < nx_; ++i) { // the blocks' states: J and B
+    const double xi = w[ny_ + i], d = 1e-7 * std::max(1.0, std::abs(xi));
+    w[ny_ + i] = xi + d;
+    evaluate(jf1_, q1_);
+    w[ny_ + i] = xi;
+    J.col(i) = (jf1_ - jf0_) / d;
+    B.col(i) = (q1_ - q0_) / d;
   }
+  for (Eigen::Index i = 0; i < nu; ++i) { // the speeds, and the coordinates with them: F
+    const double d = 1e-7 * std::max(1.0, std::abs(w[nq + i]));
+    w[nq + i] += d;
+    if (i < 3) {
+      w[i] += c * d;
+    } else if (i < 6) { // the attitude turned by c d about body axis i - 3 (eq. 7)
+      const Eigen::Quaterniond q =
+          (Eigen::Quaterniond(w[3], w[4], w[5], w[6]) *
+           Eigen::Quaterniond(Eigen::AngleAxisd(c * d, Eigen::Vector3d::Unit(i - 3))))
+              .normalized();
+      w.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
+    } else {
+      w[i + 1] += c * d;
+    }
+    evaluate(jf1_, q1_);
+    w.head(ny_) = Eigen::Map<const Eigen::VectorXd>(y, ny_);
+    F.col(i) = (jf1_ - jf0_) / d;
+  }
+  guide(t, y); // the loop's signals and the structure's control force back at y
+  sense(t, y);
+  actuate(t, y);
 }
 
 } // namespace flexdyn::solve

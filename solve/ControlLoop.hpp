@@ -32,8 +32,9 @@
 // and, on-off, friction_work = int T_f theta' dt (zero while stuck), for energy bookkeeping.
 //
 // Signals recorded per system (snapshot's controlSignals, signalNames): sensed errors and rates,
-// the block's states, the work states and the block's outputs, the command (drives), the sun direction, pointing error and
-// shadow (trackers), and the orbit position. Nothing in derivatives() or events() allocates.
+// the block's states, the work states and the block's outputs, the command (drives), the sun
+// direction, pointing error and shadow (trackers), and the orbit position. Nothing in derivatives()
+// or events() allocates.
 
 #include "control/AttitudeReference.hpp"
 #include "control/BrouwerLyddane.hpp"
@@ -47,6 +48,7 @@
 #include "solve/ForceHistory.hpp"
 
 #include <Eigen/Dense>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,9 +77,9 @@ struct JetMount {
 
 /// An array drive's command: an angle history (rad) or a sun tracker's angle.
 struct DriveCommand {
-  ForceHistory angle;   ///< used when tracker < 0
-  int tracker = -1;     ///< ControlLoop::addSunTracker's index
-  int trackerAxis = 0;  ///< 0: the tracker's theta1, 1: theta2
+  ForceHistory angle;  ///< used when tracker < 0
+  int tracker = -1;    ///< ControlLoop::addSunTracker's index
+  int trackerAxis = 0; ///< 0: the tracker's theta1, 1: theta2
 };
 
 /// The station's attitude reference and the orbit (for LVLH, the Sun and the shadow).
@@ -89,8 +91,18 @@ struct Guidance {
 };
 
 /// Physical kind of a recorded signal (units from the run's unit system).
-enum class SignalKind { Angle, AngularRate, Torque, TorqueRate, Force, Impulse, AngularMomentum,
-                        Energy, Length, Dimensionless };
+enum class SignalKind {
+  Angle,
+  AngularRate,
+  Torque,
+  TorqueRate,
+  Force,
+  Impulse,
+  AngularMomentum,
+  Energy,
+  Length,
+  Dimensionless
+};
 
 struct SignalInfo {
   std::string name;
@@ -121,9 +133,13 @@ public:
                      std::size_t appendage, Eigen::Index axis, DriveCommand command);
   /// A sun tracker for appendage `appendage`'s first two hinge axes, with the array normal n0
   /// in the appendage's axes; needs the guidance's orbit. Returns its index for DriveCommand.
-  int addSunTracker(std::string name, std::size_t appendage, const Eigen::Vector3d& arrayNormal);
+  /// startPointed: initialState puts the hinges on the command at t0 (angles and rates).
+  int addSunTracker(std::string name, std::size_t appendage, const Eigen::Vector3d& arrayNormal,
+                    bool startPointed = false);
 
   CoupledSystem& structure() { return sys_; }
+  /// The attitude reference at t (rates per time unit of the run).
+  control::AttitudeState reference(double t) const;
   Eigen::Index structureSize() const { return ny_; }
   Eigen::Index stateSize() const { return ny_ + nx_; }
   std::size_t systemCount() const;
@@ -155,9 +171,12 @@ public:
   /// The structure's snapshot, with controlSignals (signals' order: systems, trackers, orbit) and
   /// controlTorque (the control systems' torque on the station about O_S, S axes).
   EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out);
-  /// J = d x' / d x (the blocks' own dynamics at fixed inputs, by differences; nx x nx) at the
-  /// inputs of the last evaluation: the fixed-step integrators' Newton matrix.
-  void stateJacobian(double t, const double* y, Eigen::MatrixXd& J);
+  /// The fixed-step integrators' Newton blocks at (t, y), by differences: J = dx'/dx (nx x nx),
+  /// B = dQ/dx (nu x nx: the actuators' generalized forces, CoupledSystem::controlForce) and
+  /// F = dx'/du + c dx'/dq (nx x nu: the coordinates move with the speeds as q = q0 + c u over a
+  /// step). Leaves the loop's signals and the control force at y.
+  void jacobians(double t, const double* y, double c, Eigen::MatrixXd& J, Eigen::MatrixXd& B,
+                 Eigen::MatrixXd& F);
 
 private:
   struct System;
@@ -168,6 +187,8 @@ private:
   void sense(double t, const double* y);
   /// Actuator outputs into the structure's generalized forces.
   void actuate(double t, const double* y);
+  /// The blocks' state rates and the drives' work rates (nx values) at the present inputs.
+  void blockRates(double t, const double* y, double* xdot) const;
   void addSystem(std::unique_ptr<System> s);
 
   CoupledSystem& sys_;
@@ -179,9 +200,11 @@ private:
   std::vector<SignalInfo> orbitSignals_;
   // Work storage.
   control::AttitudeState reference_;
-  Eigen::Vector3d sunInertial_ = Eigen::Vector3d::UnitX(), position_, velocity_;
+  double guidedTime_ = std::numeric_limits<double>::quiet_NaN(); // guide()'s last t
+  Eigen::Vector3d sunInertial_ = Eigen::Vector3d::UnitX(), sunRateInertial_, sunPosition_;
+  Eigen::Vector3d position_, velocity_;
   bool needsHolding_ = false;
-  Eigen::VectorXd ydWork_, jx_, jf0_, jf1_;
+  Eigen::VectorXd ydWork_, yWork_, jf0_, jf1_, q0_, q1_;
   std::vector<double> gWork_;
 };
 

@@ -49,8 +49,10 @@ NewmarkIntegrator::NewmarkIntegrator(ControlLoop& loop, double rtol, double atol
   nx_ = loop.stateSize() - loop.structureSize();
   const Eigen::Index n = loop.stateSize();
   y_ = yd_ = yNew_ = ydNew_ = yMark_ = ydMark_ = Eigen::VectorXd::Zero(n);
-  J_ = Px_ = Eigen::MatrixXd::Identity(nx_, nx_);
-  gx_ = dx_ = Eigen::VectorXd::Zero(nx_);
+  J_ = Zi_ = Eigen::MatrixXd::Identity(nx_, nx_);
+  B_ = W_ = Eigen::MatrixXd::Zero(nu_, nx_);
+  F_ = Eigen::MatrixXd::Zero(nx_, nu_);
+  gx_ = dx_ = tx_ = Eigen::VectorXd::Zero(nx_);
 }
 
 EvaluationStatus NewmarkIntegrator::evaluate(double t, const double* y, double* yd) {
@@ -122,14 +124,26 @@ bool NewmarkIntegrator::updateMatrix(double h) {
   llt_->solveInPlace(P_);
   SK_ = k_.asDiagonal();
   llt_->solveInPlace(SK_);
-  if (nx_ > 0) { // the controllers' trapezoidal rule: (I - h/2 J)^-1
-    loop_->stateJacobian(t_ + h, yNew_.data(), J_);
-    Px_ = (Eigen::MatrixXd::Identity(nx_, nx_) - (0.5 * h) * J_).inverse();
-    if (!Px_.allFinite()) return false;
+  if (nx_ > 0) { // the controllers: W = S^-1 B, Z = I - h/2 J - (h/2) kappa F W
+    loop_->jacobians(t_ + h, yNew_.data(), h * beta_ / gamma_, J_, B_, F_);
+    W_ = B_;
+    llt_->solveInPlace(W_);
+    Zi_ = (Eigen::MatrixXd::Identity(nx_, nx_) - (0.5 * h) * J_ - (0.5 * h * kappa) * (F_ * W_))
+              .inverse();
+    kappaMatrix_ = kappa;
+    if (!Zi_.allFinite()) return false;
   }
   hMatrix_ = h;
   matrixValid_ = true;
   return true;
+}
+
+void NewmarkIntegrator::coupledCorrection(double h) {
+  // With du0 = -P G_u (in du_): dx = Z^-1 (-G_x + h/2 F du0), du = du0 + kappa W dx.
+  tx_.noalias() = F_ * du_;
+  tx_ = (0.5 * h) * tx_ - gx_;
+  dx_.noalias() = Zi_ * tx_;
+  du_.noalias() += kappaMatrix_ * (W_ * dx_);
 }
 
 double NewmarkIntegrator::weightedNorm(const Eigen::Ref<const Eigen::VectorXd>& d,
@@ -199,11 +213,11 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
     du_.noalias() = -P_ * g_;
     if (!du_.allFinite()) return StepStatus::NonFinite;
     double norm = weightedNorm(du_, u_); // +inf for tolerances below round-off: no convergence
-    if (nx_ > 0) { // G_x = x - x_n - h/2 (x'_n + x'), dx = -(I - h/2 J)^-1 G_x
+    if (nx_ > 0) { // G_x = x - x_n - h/2 (x'_n + x'); the coupled correction (header)
       gx_ = yNew_.tail(nx_) - y_.tail(nx_) - (0.5 * h) * (yd_.tail(nx_) + ydNew_.tail(nx_));
-      dx_.noalias() = -Px_ * gx_;
-      if (!dx_.allFinite()) return StepStatus::NonFinite;
-      norm = std::max(norm, weightedNorm(dx_, yNew_.tail(nx_)));
+      coupledCorrection(h);
+      if (!dx_.allFinite() || !du_.allFinite()) return StepStatus::NonFinite;
+      norm = std::max(weightedNorm(du_, u_), weightedNorm(dx_, yNew_.tail(nx_)));
     }
     if (norm <= newtonTolerance) {
       // Accept u + du with the a just evaluated: the trapezoidal relation is then left with
@@ -227,15 +241,17 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
         if (sj != EvaluationStatus::Ok) return statusOf(sj);
         acc_ += yd_.segment(nq_, nu_);
       }
-      // A matrix gone stale (the configuration has moved on) shows as slower contraction.
-      if (it >= 2 || (it == 1 && norm > 0.02 * previous)) matrixValid_ = false;
+      // A matrix gone stale (the configuration has moved on) shows as slower contraction: each
+      // correction should be a small fraction of the one before (not the iteration count: a
+      // poor predictor, a controller's state, takes more iterations at the same contraction).
+      if (it >= 5 || (it >= 1 && norm > 0.05 * previous)) matrixValid_ = false;
       return StepStatus::Ok;
     }
     if (it > 0 && norm > 0.5 * previous && !refreshed) { // slow contraction: refresh here
       if (!updateMatrix(h)) return StepStatus::SingularMass;
       refreshed = true;
       du_.noalias() = -P_ * g_;
-      if (nx_ > 0) dx_.noalias() = -Px_ * gx_;
+      if (nx_ > 0) coupledCorrection(h);
     }
     previous = norm;
     u_ += du_;

@@ -31,8 +31,14 @@
 // With a control loop (solve/ControlLoop.hpp) the controllers' states x follow the trapezoidal
 // rule, x_n+1 = x_n + h/2 (x'_n + x'_n+1), also under generalized-alpha (second order and
 // A-stable; the blocks' dynamics are first order, with nothing to damp), solved in the same
-// iteration by dx = -(I - h/2 J)^-1 G_x, J the blocks' own Jacobian (ControlLoop::
-// stateJacobian) at the matrix's configuration. Switching events are the caller's: mark() and
+// iteration. The loop couples the two: the actuators' generalized forces Q(x) enter u', the
+// sensors read q and u. The Newton matrix keeps both couplings, by the Schur complement on the
+// small x block: with J = dx'/dx, B = dQ/dx, F = dx'/du + (h beta/gamma) dx'/dq
+// (ControlLoop::jacobians, at the matrix's configuration), W = S^-1 B and
+// Z = I - h/2 J - (h/2) kappa F W, the correction from du0 = -P G_u is
+//   dx = Z^-1 (-G_x + h/2 F du0),   du = du0 + kappa W dx,
+// which is exact Newton for the linear parts (a drive's loop through a hinge of small residual
+// inertia converges as the structure alone does). Switching events are the caller's: mark() and
 // rewind() let it retry a step of another length, and start() begins the new mode.
 
 #include "solve/ControlLoop.hpp"
@@ -95,13 +101,16 @@ private:
                       const Eigen::Ref<const Eigen::VectorXd>& v) const;
   /// y' at (t, y): the loop's, or the structure's.
   EvaluationStatus evaluate(double t, const double* y, double* yd);
+  /// du_ (holding du0 = -P G_u) and dx_ from gx_ by the coupled Newton matrix (the header).
+  void coupledCorrection(double h);
 
   CoupledSystem& sys_;
   ControlLoop* loop_ = nullptr;
   Eigen::Index nx_ = 0;
-  Eigen::MatrixXd J_, Px_;           // controllers: d x'/dx and (I - h/2 J)^-1
-  Eigen::VectorXd gx_, dx_;          // their residual and correction
-  double tMark_ = 0;                 // mark()
+  Eigen::MatrixXd J_, B_, F_, W_, Zi_; // controllers' Newton blocks (the header)
+  double kappaMatrix_ = 0;             // kappa of the blocks
+  Eigen::VectorXd gx_, dx_, tx_;       // their residual, correction, work
+  double tMark_ = 0;                   // mark()
   Eigen::VectorXd yMark_, ydMark_, accMark_;
   double rtol_, atol_;
   int massUpdateSteps_;

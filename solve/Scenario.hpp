@@ -160,6 +160,7 @@ struct OrbitSpec {
 /// [attitude_reference]: inertial hold (I onto the held axes) or LVLH hold along the orbit.
 struct AttitudeReferenceSpec {
   bool lvlh = false;
+  bool startAtReference = false; // the station starts on it: attitude and rate at t = 0
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   SourcePosition at;
 };
@@ -200,6 +201,7 @@ struct CmgSpec : AttitudeControllerSpec {
 struct SunTrackerSpec {
   std::string name, appendage;
   Eigen::Vector3d arrayNormal = Eigen::Vector3d::UnitZ(); // appendage axes
+  bool startPointed = false; // the hinges start on the command at t = 0
   SourcePosition at;
 };
 

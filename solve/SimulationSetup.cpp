@@ -170,7 +170,8 @@ std::unique_ptr<ControlLoop> buildControlLoop(const Scenario& s, CoupledSystem& 
   for (std::size_t i = 0; i < c.sunTrackers.size(); ++i) {
     const SunTrackerSpec& t = c.sunTrackers[i];
     wire(t.at, "control.sun_tracker[" + std::to_string(i + 1) + "]", [&] {
-      trackers[t.name] = loop->addSunTracker(t.name, appendageIndex(t.appendage), t.arrayNormal);
+      trackers[t.name] =
+          loop->addSunTracker(t.name, appendageIndex(t.appendage), t.arrayNormal, t.startPointed);
     });
   }
   for (std::size_t i = 0; i < c.reactionJets.size(); ++i) {
@@ -507,8 +508,13 @@ SimulationSetup buildSimulation(const Scenario& s) {
     fill(y, nq + sys.modeOffset(j), ai.modeRates, sys.modeCount(j), ai.at, key + ".mode_rates",
          "retained modes of " + name);
   }
-  out.initialState = y;
   if (s.hasControl()) out.loop = buildControlLoop(s, sys, sc);
+  if (s.attitudeReference && s.attitudeReference->startAtReference) { // on the reference at 0
+    const control::AttitudeState r = out.loop->reference(0.0);
+    y.segment<4>(3) << r.orientation.w(), r.orientation.x(), r.orientation.y(), r.orientation.z();
+    y.segment<3>(nq + 3) = r.angularVelocity;
+  }
+  out.initialState = y;
 
   integrationOptions(s, out);
 

@@ -146,6 +146,13 @@ AttitudeReferenceSpec readAttitudeReference(TableReader& t, const Scenario& s) {
   } else {
     t.fail("mode", "'" + mode + "': expected \"inertial\" or \"lvlh\"");
   }
+  r.startAtReference = t.optionalBoolean("start_at_reference").value_or(false);
+  if (r.startAtReference && s.initial.at.line > 0 &&
+      (s.initial.attitude != Eigen::Vector4d(1, 0, 0, 0) ||
+       s.initial.rate != Eigen::Vector3d::Zero()))
+    t.fail("start_at_reference", "the station starts on the reference: leave out [initial] "
+                                 "attitude and rate (line " +
+                                     std::to_string(s.initial.at.line) + ")");
   t.finish();
   return r;
 }
@@ -273,6 +280,7 @@ SunTrackerSpec readSunTracker(TableReader& t, NameLines& names, const Scenario& 
   if (!n) t.fail("array_normal", "missing (the cells' normal [x, y, z], appendage axes)");
   if (!(n->norm() > 1e-12)) t.fail("array_normal", "zero-length normal");
   r.arrayNormal = n->normalized();
+  r.startPointed = t.optionalBoolean("start_pointed").value_or(false);
   t.finish();
   return r;
 }
