@@ -480,10 +480,11 @@ EvaluationStatus CoupledSystem::factorCapacitance() {
 }
 
 EvaluationStatus CoupledSystem::solveCapacitance(const Eigen::VectorXd& s, Eigen::VectorXd& x) {
-  // (I + dQ C) x = s with the factor of a nearby configuration and iterative refinement: while
-  // the hinge angles have moved little one or two corrections reach round-off; refinement that
-  // contracts slowly, or a start too far off for three corrections, renews the factor at once (a
-  // second correction renews it at the next evaluation).
+  // (I + dQ C) x = s with the factor of a nearby configuration and iterative refinement: each
+  // correction contracts the residual by about the relative change of dQ since the factor, so a
+  // start within 1e-4 reaches round-off (1e-13) in three; refinement that contracts slowly, or
+  // a start farther off, renews the factor at once (a second correction renews it at the next
+  // evaluation: the configuration is drifting away from the factor's).
   x = capLu_->solve(s);
   double previous = 0;
   for (int k = 0;; ++k) {
@@ -494,7 +495,7 @@ EvaluationStatus CoupledSystem::solveCapacitance(const Eigen::VectorXd& s, Eigen
     capR_ = s - capR_;
     const double r = capR_.norm();
     if (r <= 1e-13 * scale) return EvaluationStatus::Ok;
-    if (k == 3 || (k == 0 && r > 1e-7 * scale) || (k > 0 && r > 0.01 * previous)) {
+    if (k == 3 || (k == 0 && r > 1e-4 * scale) || (k > 0 && r > 0.01 * previous)) {
       const EvaluationStatus st = factorCapacitance();
       if (st == EvaluationStatus::Ok) x = capLu_->solve(s);
       return st;
