@@ -178,21 +178,66 @@ TEST(ControlLoop, ReactionJetsFirstFiringAndLimitCycleMatchTheRigidClosedForm) {
   EXPECT_EQ(coasts, firings);
 }
 
-TEST(ControlLoop, JetFiringInstantsAgreeAcrossAdamsAndNewmark) {
+TEST(ControlLoop, JetFiringInstantsAgreeAcrossTheIntegrators) {
   // Between events the torque is constant and the rigid motion a parabola, which the
   // trapezoidal rule integrates exactly: the step (0.05 s) splits at each event and the
-  // instants agree with CVODE's root-finding to the location tolerances.
+  // instants agree with CVODE's root-finding (Adams, BDF) to the location tolerances;
+  // generalized-alpha (rho 0.5) integrates a parabola exactly too.
   const solve::SimulationResult a = runJets(solve::IntegratorKind::Adams, 150);
-  const solve::SimulationResult n = runJets(solve::IntegratorKind::Newmark, 150, 0.05);
   ASSERT_EQ(a.status, solve::SimulationStatus::Success) << a.message;
-  ASSERT_EQ(n.status, solve::SimulationStatus::Success) << n.message;
-  ASSERT_EQ(a.events.size(), n.events.size());
   ASSERT_GE(a.events.size(), 4u);
-  for (std::size_t i = 0; i < a.events.size(); ++i) {
-    EXPECT_NEAR(a.events[i].time, n.events[i].time, 1e-6) << "event " << i;
-    EXPECT_EQ(a.events[i].function, n.events[i].function);
-    EXPECT_EQ(a.events[i].direction, n.events[i].direction);
+  for (const auto kind : {solve::IntegratorKind::BDF, solve::IntegratorKind::Newmark,
+                          solve::IntegratorKind::GeneralizedAlpha}) {
+    const solve::SimulationResult n = runJets(kind, 150, solve::fixedStep(kind) ? 0.05 : 0);
+    ASSERT_EQ(n.status, solve::SimulationStatus::Success) << n.message;
+    ASSERT_EQ(a.events.size(), n.events.size()) << solve::toString(kind);
+    for (std::size_t i = 0; i < a.events.size(); ++i) {
+      EXPECT_NEAR(a.events[i].time, n.events[i].time, 1e-6)
+          << solve::toString(kind) << " event " << i;
+      EXPECT_EQ(a.events[i].function, n.events[i].function);
+      EXPECT_EQ(a.events[i].direction, n.events[i].direction);
+    }
   }
+}
+
+TEST(ControlLoop, SensorAndActuatorAtAGridSeeTheStationModes) {
+  // A CMG sensing and torquing at grid 4 of a flexible station, from rest with station modal
+  // displacements only: the sensed error is -Phi_r(4) xi_s (the rigid attitude is the
+  // reference's), and the torque T enters as [0; T; Phi_r(4)^T T] (report: "torques ... as
+  // input generalized torques to modal degrees of freedom"), Phi_r read from the component's
+  // shapes here.
+  const auto core = test::beamComponent("core", test::beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
+  synth::StationModel st;
+  st.name = "core";
+  st.component = core;
+  st.modes = {6, 7, 8, 9};
+  solve::CoupledSystem sys(st, {}, {}, {});
+  control::SimplifiedCmgParameters cp;
+  for (int a = 0; a < 3; ++a) cp.channels.push_back({a, 100.0, 0.5, 0.5, 1, HUGE_VAL});
+  solve::ControlLoop loop(sys, {});
+  loop.addCmg("cmg", cp, {4}, 4);
+  Eigen::VectorXd ys = sys.restState();
+  const Eigen::Vector4d xi(0.01, -0.02, 0.015, 0.005);
+  ys.segment<4>(7) = xi;
+  const Eigen::VectorXd y = loop.initialState(0, ys);
+  Eigen::MatrixXd Phi(3, 4); // rotations of grid 4 in modes 6..9
+  for (std::size_t d = 0; d < core->dofs.size(); ++d)
+    if (core->dofs[d].grid == 4 && core->dofs[d].component >= 4)
+      for (int m = 0; m < 4; ++m)
+        Phi(core->dofs[d].component - 4, m) = core->shapes(static_cast<Eigen::Index>(d), 6 + m);
+  const Eigen::Vector3d sensed = -Phi * xi;
+  ASSERT_GT(sensed.norm(), 1e-4);
+  solve::Snapshot snap;
+  ASSERT_EQ(loop.snapshot(0, y, snap), solve::EvaluationStatus::Ok);
+  const Eigen::VectorXd& s = snap.controlSignals[0]; // attitude_error_x, _y, _z first
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(s[a], sensed[a], 1e-12) << a;
+  // The lead-lag starts at rest (w = 0): T = K I r theta, r = tau_lead / tau_lag = 0.5.
+  const Eigen::Vector3d T = snap.controlTorque;
+  EXPECT_LT((T - 0.5 * 100.0 * 0.5 * sensed).norm(), 1e-12);
+  const Eigen::VectorXd& Q = sys.controlForce();
+  EXPECT_LT(Q.head<3>().norm(), 1e-15);
+  EXPECT_LT((Q.segment<3>(3) - T).norm(), 1e-12 * (1 + T.norm()));
+  EXPECT_LT((Q.segment(6, 4) - Phi.transpose() * T).norm(), 1e-12 * (1 + T.norm()));
 }
 
 namespace {
