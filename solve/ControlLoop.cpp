@@ -223,6 +223,19 @@ Eigen::Index hingeSpeed(const CoupledSystem& sys, std::size_t j, Eigen::Index ax
 
 } // namespace
 
+void ControlLoop::wireDrive(System& s, std::size_t appendage, Eigen::Index axis,
+                            DriveCommand command, const std::string& who) const {
+  if (command.tracker >= static_cast<int>(trackers_.size()) || command.trackerAxis < 0 ||
+      command.trackerAxis > 1)
+    throw ControlLoopError(who + ": no such sun tracker or tracker axis");
+  s.appendage = appendage;
+  s.axis = axis;
+  s.command = std::move(command);
+  s.signals = {{"command", SignalKind::Angle},
+               {"angle", SignalKind::Angle},
+               {"rate", SignalKind::AngularRate}};
+}
+
 void ControlLoop::addContinuousDrive(std::string name,
                                      control::ContinuousDriveParameters parameters,
                                      std::size_t appendage, Eigen::Index axis, DriveCommand command,
@@ -238,15 +251,7 @@ void ControlLoop::addContinuousDrive(std::string name,
   } catch (const control::ContinuousArrayDriveError& e) {
     throw ControlLoopError(who + ": " + e.what());
   }
-  if (command.tracker >= static_cast<int>(trackers_.size()) || command.trackerAxis < 0 ||
-      command.trackerAxis > 1)
-    throw ControlLoopError(who + ": no such sun tracker or tracker axis");
-  s->appendage = appendage;
-  s->axis = axis;
-  s->command = std::move(command);
-  s->signals = {{"command", SignalKind::Angle},
-                {"angle", SignalKind::Angle},
-                {"rate", SignalKind::AngularRate}};
+  wireDrive(*s, appendage, axis, std::move(command), who);
   addSystem(std::move(s));
 }
 
@@ -265,16 +270,8 @@ void ControlLoop::addOnOffDrive(std::string name, control::OnOffDriveParameters 
   } catch (const control::OnOffArrayDriveError& e) {
     throw ControlLoopError(who + ": " + e.what());
   }
-  if (command.tracker >= static_cast<int>(trackers_.size()) || command.trackerAxis < 0 ||
-      command.trackerAxis > 1)
-    throw ControlLoopError(who + ": no such sun tracker or tracker axis");
-  s->appendage = appendage;
-  s->axis = axis;
-  s->command = std::move(command);
-  s->signals = {{"command", SignalKind::Angle},
-                {"angle", SignalKind::Angle},
-                {"rate", SignalKind::AngularRate},
-                {"holding_torque", SignalKind::Torque}};
+  wireDrive(*s, appendage, axis, std::move(command), who);
+  s->signals.push_back({"holding_torque", SignalKind::Torque});
   addSystem(std::move(s));
 }
 

@@ -190,6 +190,9 @@ private:
   /// The blocks' state rates and the drives' work rates (nx values) at the present inputs.
   void blockRates(double t, const double* y, double* xdot) const;
   void addSystem(std::unique_ptr<System> s);
+  /// A drive's hinge, command (checked against the trackers) and sensed signals.
+  void wireDrive(System& s, std::size_t appendage, Eigen::Index axis, DriveCommand command,
+                 const std::string& who) const;
 
   CoupledSystem& sys_;
   Guidance guidance_;

@@ -17,8 +17,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <sstream>
 #include <gtest/gtest.h>
+#include <sstream>
 
 using namespace flexdyn;
 
@@ -80,12 +80,8 @@ TEST(ControlLoop, HeldHingeMovesAsTheFixedAppendage) {
   // axis) on the same flexible station, from the same state: every other acceleration agrees.
   // Then the held torque, applied as an explicit hinge torque with the hinge released, gives
   // the same accelerations and zero hinge acceleration.
-  const auto core = test::beamComponent("core", test::beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
-  const auto wing = test::beamComponent("wing", test::beamSpec(true, 0.25, 6.0, 8.0, 1.5), 3);
-  synth::StationModel st;
-  st.name = "core";
-  st.component = core;
-  st.modes = {6, 7, 8, 9};
+  const synth::StationModel st = test::floatingCore();
+  const auto wing = test::floatingWing();
   const Eigen::Matrix3d toY =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const synth::AppendageModel am{"wing", wing, {0, 1, 2}, 11, {}, toY};
@@ -109,7 +105,7 @@ TEST(ControlLoop, HeldHingeMovesAsTheFixedAppendage) {
   Eigen::VectorXd ahOther(fixed.nu());
   ahOther << ah.head(h), ah.tail(fixed.nu() - h);
   EXPECT_LT((ahOther - af).norm(), 1e-10 * af.norm()) << ahOther.transpose() << "\n"
-                                                        << af.transpose();
+                                                      << af.transpose();
   const double lambda = hinged.holdingTorque(0, 0);
   EXPECT_GT(std::abs(lambda), 0.0);
   hinged.holdHinge(0, 0, false);
@@ -149,8 +145,7 @@ TEST(ControlLoop, ReactionJetsFirstFiringAndLimitCycleMatchTheRigidClosedForm) {
   };
   int firings = 0, coasts = 0;
   for (std::size_t i = 1; i + 2 < r.events.size(); i += 2) {
-    const solve::SimulationEvent &off = r.events[i - 1], &on = r.events[i],
-                                 &end = r.events[i + 1];
+    const solve::SimulationEvent &off = r.events[i - 1], &on = r.events[i], &end = r.events[i + 1];
     const int s = on.function == 0 ? +1 : -1;
     ASSERT_EQ(end.function, on.function); // the same side's off line
     const double w = rateIn(off.time, on.time);
@@ -173,7 +168,8 @@ TEST(ControlLoop, ReactionJetsFirstFiringAndLimitCycleMatchTheRigidClosedForm) {
     if (r.time[i] > 10) {
       const Eigen::Quaterniond q(r.states[i][3], r.states[i][4], r.states[i][5], r.states[i][6]);
       const double phi = 2 * std::atan2(q.z(), q.w());
-      EXPECT_LE(std::abs(phi), c.deadband / (c.k1 * c.k2) + std::abs(r.states[i][wz]) / c.k2 + 1e-9);
+      EXPECT_LE(std::abs(phi),
+                c.deadband / (c.k1 * c.k2) + std::abs(r.states[i][wz]) / c.k2 + 1e-9);
     }
   EXPECT_EQ(coasts, firings);
 }
@@ -206,11 +202,8 @@ TEST(ControlLoop, SensorAndActuatorAtAGridSeeTheStationModes) {
   // reference's), and the torque T enters as [0; T; Phi_r(4)^T T] (report: "torques ... as
   // input generalized torques to modal degrees of freedom"), Phi_r read from the component's
   // shapes here.
-  const auto core = test::beamComponent("core", test::beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
-  synth::StationModel st;
-  st.name = "core";
-  st.component = core;
-  st.modes = {6, 7, 8, 9};
+  const synth::StationModel st = test::floatingCore();
+  const synth::ComponentModes* core = st.component.get();
   solve::CoupledSystem sys(st, {}, {}, {});
   control::SimplifiedCmgParameters cp;
   for (int a = 0; a < 3; ++a) cp.channels.push_back({a, 100.0, 0.5, 0.5, 1, HUGE_VAL});
@@ -245,7 +238,7 @@ namespace {
 /// Figure 47's set-up on a smaller scale: the rigid station with the report's flexible
 /// cantilever (5 slug, 10 ft, f1 = 2 Hz, 3 modes) on a hinge about z at (0, 10, 0) ft.
 std::unique_ptr<solve::CoupledSystem> stationWithArray(int modes = 3) {
-  const synth::AppendageModel am{"array", test::reportCantilever(modes), {0, 1, 2}, std::nullopt,
+  const synth::AppendageModel am{"array",    test::reportCantilever(modes), {0, 1, 2}, std::nullopt,
                                  {0, 10, 0}, Eigen::Matrix3d::Identity()};
   std::vector<std::int64_t> keep;
   for (int k = 0; k < modes; ++k) keep.push_back(k);
@@ -264,14 +257,21 @@ double pathLength(const solve::SimulationResult& r) {
   return L;
 }
 
+/// The on-off drive of these tests: K_M = 20, theta_eps as given; K_F = 19 overshoots the null
+/// by (K_M - K_F) / K_F of the error, inside theta_eps = 1 deg from 12 deg.
+control::OnOffDriveParameters onOff(double K_F, double thetaEps) {
+  control::OnOffDriveParameters p;
+  p.K_M = 20;
+  p.K_F = K_F;
+  p.thetaEps = thetaEps;
+  return p;
+}
+
 } // namespace
 
 TEST(ControlLoop, OnOffDriveNullsTheErrorThenSticksWithMomentumAndEnergyAccounted) {
   auto sys = stationWithArray();
-  control::OnOffDriveParameters p;
-  p.K_M = 20;
-  p.K_F = 19; // overshoot past the null (K_M - K_F) / K_F 12 deg, inside theta_eps
-  p.thetaEps = 1 * deg;
+  const control::OnOffDriveParameters p = onOff(19, 1 * deg);
   solve::ControlLoop loop(*sys, {});
   solve::DriveCommand cmd;
   cmd.angle = solve::ForceHistory::parse("step:0");
@@ -330,12 +330,8 @@ TEST(ControlLoop, FrictionlessIdleDriveKeepsTheEnergy) {
   // Motor off (the error stays inside theta_eps) and no friction: the hinge swings freely and
   // the energy is constant.
   auto sys = stationWithArray();
-  control::OnOffDriveParameters p;
-  p.K_M = 20;
-  p.K_F = 0;
-  p.thetaEps = 30 * deg;
   solve::ControlLoop loop(*sys, {});
-  loop.addOnOffDrive("drive", p, 0, 0, {});
+  loop.addOnOffDrive("drive", onOff(0, 30 * deg), 0, 0, {});
   Eigen::VectorXd ys = sys->restState();
   ys[sys->nq() + sys->hingeOffset(0)] = 0.05;
   ys[sys->modeOffset(0) + 1] = 1e-3;
@@ -392,8 +388,8 @@ TEST(ControlLoop, ContinuousDriveKeepsTheFixedStepIntegratorsSecondOrder) {
   const Eigen::VectorXd ref =
       runContinuous(solve::IntegratorKind::Adams, 0, 0, 1, 0.5).states.back();
   for (double rho : {1.0, 0.6}) {
-    const auto kind = rho == 1 ? solve::IntegratorKind::Newmark
-                               : solve::IntegratorKind::GeneralizedAlpha;
+    const auto kind =
+        rho == 1 ? solve::IntegratorKind::Newmark : solve::IntegratorKind::GeneralizedAlpha;
     std::vector<double> err;
     for (double h : {0.002, 0.001, 0.0005}) {
       const solve::SimulationResult r = runContinuous(kind, h, 0, rho, 0.5);
@@ -435,12 +431,8 @@ TEST(ControlLoop, OnOffDriveUnderNewmarkSticksWhereAdamsDoes) {
   // goes off at the null at the same instant and the array sticks at the same angle.
   const auto run = [](solve::IntegratorKind kind, double step) {
     auto sys = stationWithArray();
-    control::OnOffDriveParameters p;
-    p.K_M = 20;
-    p.K_F = 19;
-    p.thetaEps = 1 * deg;
     solve::ControlLoop loop(*sys, {});
-    loop.addOnOffDrive("drive", p, 0, 0, {});
+    loop.addOnOffDrive("drive", onOff(19, 1 * deg), 0, 0, {});
     Eigen::VectorXd ys = sys->restState();
     ys[sys->hingeOffset(0) + 1] = -12 * deg;
     solve::SimulationOptions o;
@@ -480,11 +472,7 @@ TEST(ControlLoop, EvaluationsDoNotAllocate) {
   cp.channels.push_back({0, 1e6, 0.1, 1, 2, 1000});
   cp.cmgLoop = true;
   loop.addCmg("cmg", cp, {}, std::nullopt);
-  control::OnOffDriveParameters op;
-  op.K_M = 20;
-  op.K_F = 19;
-  op.thetaEps = 1 * deg;
-  loop.addOnOffDrive("drive", op, 0, 0, {});
+  loop.addOnOffDrive("drive", onOff(19, 1 * deg), 0, 0, {});
   Eigen::VectorXd ys = sys->restState();
   ys[sys->hingeOffset(0) + 1] = -0.5 * deg; // inside theta_eps: stuck
   const Eigen::VectorXd y = loop.initialState(0, ys);

@@ -114,13 +114,23 @@ struct FloatingStation {
   Eigen::VectorXd y0;
 };
 
-inline FloatingStation floatingStation(bool motionDependent) {
-  const auto core = beamComponent("core", beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
-  const auto wing = beamComponent("wing", beamSpec(true, 0.25, 6.0, 8.0, 1.5), 3);
+/// That station's core: a free-free beam (20 ft, 60 slug, f1 0.08 Hz), elastic modes 6-9.
+inline synth::StationModel floatingCore() {
   synth::StationModel st;
   st.name = "core";
-  st.component = core;
+  st.component = beamComponent("core", beamSpec(false, 0.08, 60.0, 20.0, 1.5), 10);
   st.modes = {6, 7, 8, 9};
+  return st;
+}
+
+/// Its wings' component: a cantilever beam (8 ft, 6 slug, f1 0.25 Hz), 3 modes.
+inline ComponentPtr floatingWing() {
+  return beamComponent("wing", beamSpec(true, 0.25, 6.0, 8.0, 1.5), 3);
+}
+
+inline FloatingStation floatingStation(bool motionDependent) {
+  const auto wing = floatingWing();
+  const synth::StationModel st = floatingCore();
   const Eigen::Matrix3d toY =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const synth::AppendageModel right{"right", wing, {0, 1, 2}, 11, {}, toY};

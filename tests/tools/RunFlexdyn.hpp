@@ -68,4 +68,17 @@ inline void runFlexdynAll(const std::vector<std::string>& commands,
   }
 }
 
+/// The generated station's decks and modal database (`station.h5`: core 50 modes, wing 17,
+/// module 2), as data/scenarios/station_docking.toml's header makes them, followed by `more`.
+inline std::vector<std::string> stationDatabaseCommands(const std::vector<std::string>& more) {
+  std::vector<std::string> c{
+      "mesh station --out decks",
+      "modes decks/core.bdf --out station.h5 --component core --nmodes 50 -q",
+      "modes decks/array.bdf --out station.h5 --component array --nmodes 17 --interface 1000 -q",
+      "modes decks/module.bdf --out station.h5 --component module --nmodes 2 --interface 2000 "
+      "-q"};
+  c.insert(c.end(), more.begin(), more.end());
+  return c;
+}
+
 } // namespace flexdyn::test

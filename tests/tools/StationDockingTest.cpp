@@ -35,15 +35,10 @@ protected:
     const fs::path src(FLEXDYN_SOURCE_DIR);
     fs::copy_file(src / "data/scenarios/station_docking.toml", dir_ / "docking.toml");
     ASSERT_NO_FATAL_FAILURE(flexdyn::test::runFlexdynAll(
-        {"mesh station --out decks",
-         "modes decks/core.bdf --out station.h5 --component core --nmodes 50 -q",
-         "modes decks/array.bdf --out station.h5 --component array --nmodes 17 --interface 1000 "
-         "-q",
-         "modes decks/module.bdf --out station.h5 --component module --nmodes 2 --interface 2000 "
-         "-q",
-         "simulate docking.toml --out all.h5",
-         "transient decks/full.bdf --load 11,1,triangle:1000:1.0 --dt 0.0005 --duration 2 "
-         "--output-interval 0.01 --grids 11 --elements 50 --out fe.h5"},
+        flexdyn::test::stationDatabaseCommands(
+            {"simulate docking.toml --out all.h5",
+             "transient decks/full.bdf --load 11,1,triangle:1000:1.0 --dt 0.0005 --duration 2 "
+             "--output-interval 0.01 --grids 11 --elements 50 --out fe.h5"}),
         dir_));
     const Result s = runFlexdyn("summary decks/full.bdf", dir_);
     std::smatch m;

@@ -31,15 +31,11 @@ protected:
     dir_ = flexdyn::test::emptyDirectory("flexdyn-sun-tracking");
     const fs::path src(FLEXDYN_SOURCE_DIR);
     fs::copy_file(src / "data/scenarios/sun_tracking_orbit.toml", dir_ / "sun.toml");
-    ASSERT_NO_FATAL_FAILURE(flexdyn::test::runFlexdynAll(
-        {"mesh station --out decks",
-         "modes decks/core.bdf --out station.h5 --component core --nmodes 50 -q",
-         "modes decks/array.bdf --out station.h5 --component array --nmodes 17 --interface 1000 "
-         "-q",
-         "modes decks/module.bdf --out station.h5 --component module --nmodes 2 --interface 2000 "
-         "-q",
-         "simulate sun.toml --out sun.h5", "plot sun.h5 --what control --out plots --format png"},
-        dir_));
+    ASSERT_NO_FATAL_FAILURE(
+        flexdyn::test::runFlexdynAll(flexdyn::test::stationDatabaseCommands(
+                                         {"simulate sun.toml --out sun.h5",
+                                          "plot sun.h5 --what control --out plots --format png"}),
+                                     dir_));
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -81,7 +77,8 @@ TEST_F(SunTracking, EclipseLastsAsTheCylindricalShadowGives) {
   // An orbit of radius r with the Sun at beta out of its plane is in the shadow cylinder of the
   // Earth (radius R) for the arc 2 phi, cos phi = sqrt(1 - (R/r)^2) / cos beta: the time
   // T phi / pi. The conical umbra and penumbra differ from it by seconds at 400 km (1 %).
-  const std::vector<double> t = series("/time"), light = series("/control/tracker_1/sunlit_fraction"),
+  const std::vector<double> t = series("/time"),
+                            light = series("/control/tracker_1/sunlit_fraction"),
                             sunY = series("/control/tracker_1/sun_y");
   double dark = 0;
   for (std::size_t k = 1; k < t.size(); ++k)
