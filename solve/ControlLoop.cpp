@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace flexdyn::solve {
 
@@ -52,6 +53,7 @@ struct ControlLoop::System {
   std::vector<Eigen::Vector3d> jetForce; // thrust times direction, S
   Eigen::Vector3d error = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero();
   Eigen::Vector3d torque = Eigen::Vector3d::Zero(); // on the station about O_S
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // the jets' resultant, S
   // Array drives.
   std::size_t appendage = 0;
   Eigen::Index axis = 0, hinge = 0; // hinge: the speed's index in u
@@ -140,6 +142,11 @@ void ControlLoop::addSystem(std::unique_ptr<System> s) {
   if (s->kind == System::Kind::OnOffDrive)
     s->signals.push_back({"friction_work", SignalKind::Energy});
   for (const std::string& n : s->block->outputNames()) s->signals.push_back({n, kindOf(n)});
+  for (std::size_t i = 0; i < s->signals.size(); ++i) // the results' dataset names
+    for (std::size_t j = 0; j < i; ++j)
+      if (s->signals[i].name == s->signals[j].name)
+        throw std::logic_error("control system " + s->name + ": two signals named " +
+                               s->signals[i].name);
   nx_ += s->nx;
   ng_ += s->ng;
   gWork_.assign(static_cast<std::size_t>(ng_), 0.0);
@@ -414,10 +421,12 @@ void ControlLoop::actuate(double t, const double* y) {
     switch (s.kind) {
     case System::Kind::Jets:
       s.torque.setZero();
+      s.force.setZero();
       for (std::size_t j = 0; j < s.jetAt.size(); ++j)
         if (s.out[j] > 0.5) {
           CoupledSystem::addWrench(s.jetAt[j], s.jetForce[j], Eigen::Vector3d::Zero(), f);
           s.torque += s.jetAt[j].position.cross(s.jetForce[j]);
+          s.force += s.jetForce[j];
         }
       break;
     case System::Kind::Cmg:
@@ -593,6 +602,10 @@ EvaluationStatus ControlLoop::snapshot(double t, const Eigen::VectorXd& y, Snaps
   if (st != EvaluationStatus::Ok) return st;
   out.controlSignals.clear();
   out.controlTorque.setZero();
+  // The jets' torque about the centre of mass (S; undeformed geometry): their moment about O_S
+  // less c x F. The CMG's is a pure torque.
+  const Eigen::Matrix3d C0 = CoupledSystem::attitude(y.data());
+  const Eigen::Vector3d c = C0.transpose() * (sys_.centreOfMass(y.head(ny_)) - y.head<3>());
   for (auto& sp : systems_) {
     System& s = *sp;
     if (s.kind == System::Kind::OnOffDrive) {
@@ -607,8 +620,8 @@ EvaluationStatus ControlLoop::snapshot(double t, const Eigen::VectorXd& y, Snaps
         v[k++] = s.error[a];
         v[k++] = s.rate[a];
       }
-      for (int a = 0; a < 3; ++a) v[k++] = s.torque[a];
-      out.controlTorque += s.torque;
+      for (int a = 0; a < 3; ++a) v[k++] = (s.torque - c.cross(s.force))[a];
+      out.controlTorque += s.torque - c.cross(s.force);
       break;
     case System::Kind::Cmg:
       for (int a : s.axes) v[k++] = s.error[a];

@@ -169,7 +169,7 @@ public:
   /// At a breakpoint: the discrete blocks whose sample time it is take their sample.
   void atBreakpoint(double t, Eigen::VectorXd& y);
   /// The structure's snapshot, with controlSignals (signals' order: systems, trackers, orbit) and
-  /// controlTorque (the control systems' torque on the station about O_S, S axes).
+  /// controlTorque (the control systems' torque on the station about its centre of mass, S).
   EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out);
   /// The fixed-step integrators' Newton blocks at (t, y), by differences: J = dx'/dx (nx x nx),
   /// B = dQ/dx (nu x nx: the actuators' generalized forces, CoupledSystem::controlForce) and

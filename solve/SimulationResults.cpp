@@ -3,7 +3,6 @@
 #include "solve/ResultsFile.hpp"
 
 #include <fstream>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -141,10 +140,8 @@ struct SeriesBuilder {
   void control(const synth::Units& u, const ControlLoop& loop) {
     std::size_t i = 0; // index in controlSignals: systems, trackers, orbit
     const auto group = [&](const std::string& name, const std::vector<SignalInfo>& signals) {
-      std::set<std::string> written;
       for (std::size_t k = 0; k < signals.size(); ++k) {
-        std::string n = signals[k].name;
-        while (!written.insert(n).second) n += "_2"; // a state named as an output
+        const std::string& n = signals[k].name; // unique within a system (ControlLoop.hpp)
         add("/control/" + name + "/" + n, {n}, unitsOf(signals[k].kind, u),
             [this, i, k](auto t, auto) {
               return snap(t).controlSignals[i][static_cast<Eigen::Index>(k)];
