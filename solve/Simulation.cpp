@@ -446,7 +446,7 @@ StepStatus advanceWithEvents(NewmarkIntegrator& nm, ControlLoop* loop, double tE
     // Locate it in (a, b] of the step's length.
     double a = 0, b = nm.time() - t0;
     std::vector<double> gl = ga; // g at a
-    int side = 0;                // Illinois: the end kept last time
+    int side = 0; // the end kept by the last trial (-1: a, +1: b), whose value is halved
     const double tol = 1e-10 * std::max(1.0, std::abs(tEnd));
     for (int it = 0; it < 100 && b - a > tol; ++it) {
       std::size_t w = which;
@@ -465,11 +465,11 @@ StepStatus advanceWithEvents(NewmarkIntegrator& nm, ControlLoop* loop, double tE
         b = tau;
         gb = gt;
         which = w2;
-        side = side == -1 ? -1 : -1; // a kept
+        side = -1;
       } else {
         a = tau;
         gl = gt;
-        side = +1; // b kept
+        side = +1;
       }
     }
     nm.rewind(); // the state just after the event
