@@ -107,6 +107,34 @@ struct StringElement {
   SourceLocation loc;
 };
 
+/// PSHELL, membrane part only: MID1, thickness T, non-structural mass per area NSM
+/// (MID2, MID3, MID4 must be blank: bending and shear are not modelled).
+struct ShellProperty {
+  int id = 0;
+  int mid1 = 0;
+  double t = 0, nsm = 0;
+  SourceLocation loc;
+};
+
+/// CTRIA3 (3 grids) or CQUAD4 (4 grids): a membrane with a PSHELL.
+struct MembraneElement {
+  enum class Card { CTRIA3, CQUAD4 };
+  Card card = Card::CTRIA3;
+  int id = 0;
+  int pid = 0;
+  std::vector<int> grids;
+  SourceLocation loc;
+  const char* cardName() const { return card == Card::CTRIA3 ? "CTRIA3" : "CQUAD4"; }
+};
+
+/// MEMTENS (extension): uniform membrane prestress of every CTRIA3/CQUAD4 of a PSHELL, force
+/// per unit length in each element's own frame (docs/deck.md), tension positive.
+struct MembraneTension {
+  int pid = 0;
+  double nx = 0, ny = 0, nxy = 0;
+  SourceLocation loc;
+};
+
 /// PELAS.
 struct SpringProperty {
   int id = 0;
@@ -236,6 +264,7 @@ struct Model {
   std::map<int, BeamProperty> beamProperties;
   std::map<int, RodProperty> rodProperties;
   std::map<int, StringProperty> stringProperties;
+  std::map<int, ShellProperty> shellProperties;
   std::map<int, SpringProperty> springProperties;
   std::map<int, BushProperty> bushProperties;
 
@@ -243,6 +272,7 @@ struct Model {
   std::map<int, BeamElement> beams;
   std::map<int, RodElement> rods;
   std::map<int, StringElement> strings;
+  std::map<int, MembraneElement> membranes;
   std::map<int, ScalarSpring> springs;
   std::map<int, BushElement> bushes;
   std::map<int, ConcentratedMass> masses;
@@ -252,6 +282,7 @@ struct Model {
   std::map<int, EigenRequest> eigenRequests;
   std::map<int, Preload> preloads;   // keyed by element id
   std::map<int, SpinLoad> spinLoads; // RFORCE, keyed by SID
+  std::map<int, MembraneTension> membraneTensions; // MEMTENS, keyed by PSHELL ID
 
   /// Frame of the grid's DOFs in basic (columns are the CD axes).
   Mat3 displacementAxes(int gridId) const;

@@ -38,6 +38,11 @@ Spin spinFromRforce(const Model& model, int sid) {
 SpinMatrices assembleSpin(const Model& model, const DofMap& dofs, const Spin& spin) {
   if (!spin.omega.allFinite() || !spin.point.allFinite())
     throw std::invalid_argument("spin: angular velocity or axis point is not finite");
+  if (!model.membranes.empty()) {
+    const auto& [id, e] = *model.membranes.begin();
+    throw DeckError(e.loc, e.cardName(), id,
+                    "spin (RFORCE) terms of membrane elements are not modelled yet");
+  }
   const MassFormulation form = detail::massFormulation(model);
   detail::Triplets g, kc;
   Eigen::VectorXd load = Eigen::VectorXd::Zero(dofs.size());

@@ -4,6 +4,7 @@
 #include "fem/detail/ElementData.hpp"
 #include "fem/detail/ElementScatter.hpp"
 #include "fem/elements/Bush.hpp"
+#include "fem/elements/Membrane.hpp"
 #include "fem/elements/PointMass.hpp"
 
 #include <algorithm>
@@ -60,6 +61,20 @@ StructuralMatrices assemble(const Model& model) {
               return detail::lineMatrices(e, massForm, detail::preloadOf(model, e.id));
             }));
   });
+
+  for (const auto& [id, e] : model.membranes) {
+    const ShellProperty& p = model.shellProperties.at(e.pid);
+    const Material& mat = model.materials.at(p.mid1);
+    MembranePrestress n; // MEMTENS of the PSHELL, else none
+    if (const auto t = model.membraneTensions.find(e.pid); t != model.membraneTensions.end())
+      n = {t->second.nx, t->second.ny, t->second.nxy};
+    std::vector<Vec3> x;
+    for (int g : e.grids) x.push_back(pos(g));
+    acc.add(e.grids, detail::checked(e.loc, e.cardName(), id, [&] {
+              return membraneMatrices(x, {mat.E, mat.G, mat.nu, p.t, mat.rho * p.t + p.nsm}, n,
+                                      massForm);
+            }));
+  }
 
   for (const auto& [id, b] : model.bushes) {
     const BushProperty& p = model.bushProperties.at(b.pid);

@@ -579,6 +579,62 @@ void parseCstring(const F& f, ParseContext& c) {
   c.model.strings.emplace(e.id, std::move(e));
 }
 
+void parsePshell(const F& f, ParseContext& c) {
+  ShellProperty p;
+  p.id = positiveId(f, 0, "PID");
+  p.mid1 = positiveId(f, 1, "MID1");
+  if (f.blank(2)) f.failField(2, "thickness T is required");
+  p.t = f.real(2);
+  if (!(p.t > 0)) f.failField(2, "thickness T must be positive");
+  static const std::string membrane = "' is not supported (membrane only: ";
+  if (!f.blank(3)) f.failField(3, "MID2 = '" + f.text(3) + membrane + "bending is not modelled)");
+  f.real(4, 1.0); // 12I/T**3 and TS/T: unused without MID2, MID3
+  if (!f.blank(5))
+    f.failField(5, "MID3 = '" + f.text(5) + membrane + "transverse shear is not modelled)");
+  f.real(6, 0.833333);
+  p.nsm = f.real(7, 0.0);
+  f.real(8, 0.0); // Z1, Z2: fibre distances for stress recovery
+  f.real(9, 0.0);
+  if (!f.blank(10))
+    f.failField(10, "MID4 = '" + f.text(10) + membrane + "no membrane-bending coupling)");
+  f.requireBlankFrom(11);
+  p.loc = f.loc();
+  insertUnique(c.model.shellProperties, p.id, std::move(p), f, "PSHELL property");
+}
+
+/// CTRIA3/CQUAD4: EID PID G1..Gn THETA/MCID ZOFFS; continuation: blank blank TFLAG T1..Tn.
+void parseMembrane(const F& f, ParseContext& c, MembraneElement::Card card) {
+  MembraneElement e;
+  e.card = card;
+  e.id = elementId(f, c);
+  e.pid = f.integer(1, e.id);
+  const size_t n = card == MembraneElement::Card::CTRIA3 ? 3 : 4;
+  for (size_t i = 0; i < n; ++i)
+    e.grids.push_back(positiveId(f, 2 + i, "G" + std::to_string(i + 1)));
+  f.requireUnset(2 + n, "THETA/MCID", "the MEMTENS frame is the element frame");
+  f.requireUnset(3 + n, "ZOFFS", "offsets are not modelled");
+  for (size_t i = 4 + n; i < 10; ++i)
+    if (!f.blank(i)) f.failField(i, "unexpected value '" + f.text(i) + "'");
+  static const std::string thickness = "grid thicknesses are not modelled, T of the PSHELL";
+  f.requireUnset(10, "TFLAG", thickness);
+  for (size_t i = 0; i < n; ++i)
+    f.requireUnset(11 + i, "T" + std::to_string(i + 1), thickness);
+  f.requireBlankFrom(11 + n);
+  e.loc = f.loc();
+  c.model.membranes.emplace(e.id, std::move(e));
+}
+
+void parseMemtens(const F& f, ParseContext& c) {
+  MembraneTension t;
+  t.pid = positiveId(f, 0, "PID");
+  t.nx = f.real(1, 0.0);
+  t.ny = f.real(2, 0.0);
+  t.nxy = f.real(3, 0.0);
+  f.requireBlankFrom(4);
+  t.loc = f.loc();
+  insertUnique(c.model.membraneTensions, t.pid, std::move(t), f, "MEMTENS property");
+}
+
 void parsePreload(const F& f, ParseContext& c) {
   Preload p;
   p.element = positiveId(f, 0, "EID");
@@ -619,6 +675,12 @@ const std::map<std::string, Parser>& parsers() {
       {"PSTRING", parsePstring},
       {"CSTRING", parseCstring},
       {"PRELOAD", parsePreload},
+      {"PSHELL", parsePshell},
+      {"CTRIA3",
+       [](const F& f, ParseContext& c) { parseMembrane(f, c, MembraneElement::Card::CTRIA3); }},
+      {"CQUAD4",
+       [](const F& f, ParseContext& c) { parseMembrane(f, c, MembraneElement::Card::CQUAD4); }},
+      {"MEMTENS", parseMemtens},
   };
   return table;
 }

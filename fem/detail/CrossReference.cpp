@@ -30,6 +30,7 @@ public:
     beams();
     rods();
     strings();
+    membranes();
     springs();
     bushes();
     masses();
@@ -116,6 +117,11 @@ private:
       material(p.mid, p.loc, p.card == BeamProperty::Card::PBAR ? "PBAR" : "PBEAM", id);
     for (const auto& [id, p] : m_.rodProperties)
       material(p.mid, p.loc, "PROD", id);
+    for (const auto& [id, p] : m_.shellProperties)
+      material(p.mid1, p.loc, "PSHELL", id);
+    for (const auto& [pid, t] : m_.membraneTensions)
+      if (!m_.shellProperties.count(pid))
+        fail(t.loc, "MEMTENS", pid, "PSHELL " + str(pid) + " does not exist");
   }
 
   /// Checks the axis GA->GB; returns its length.
@@ -186,6 +192,18 @@ private:
     }
   }
 
+  void membranes() const {
+    for (const auto& [id, e] : m_.membranes) {
+      if (!m_.shellProperties.count(e.pid))
+        fail(e.loc, e.cardName(), id, "PSHELL property " + str(e.pid) + " does not exist");
+      for (size_t i = 0; i < e.grids.size(); ++i) {
+        checkGrid(e.grids[i], e.loc, e.cardName(), id);
+        if (std::find(e.grids.begin(), e.grids.begin() + i, e.grids[i]) != e.grids.begin() + i)
+          fail(e.loc, e.cardName(), id, "grid " + str(e.grids[i]) + " is listed twice");
+      }
+    }
+  }
+
   void springs() const {
     for (const auto& [id, s] : m_.springs) {
       const std::string card = s.k ? "CELAS2" : "CELAS1";
@@ -251,8 +269,9 @@ private:
   void preloads() const {
     for (const auto& [eid, p] : m_.preloads) {
       if (m_.beams.count(eid) || m_.rods.count(eid)) continue;
-      const bool other = m_.strings.count(eid) || m_.springs.count(eid) || m_.bushes.count(eid) ||
-                         m_.masses.count(eid) || m_.rigids.count(eid);
+      const bool other = m_.strings.count(eid) || m_.membranes.count(eid) ||
+                         m_.springs.count(eid) || m_.bushes.count(eid) || m_.masses.count(eid) ||
+                         m_.rigids.count(eid);
       fail(p.loc, "PRELOAD", eid,
            other ? "element " + str(eid) + " is not a CBAR, CBEAM, CROD or CONROD"
                  : "element " + str(eid) + " does not exist");

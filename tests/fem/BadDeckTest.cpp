@@ -43,7 +43,7 @@ const std::string bar = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nMAT1,1,1.,,.3\nPBAR
 } // namespace
 
 TEST(BadDeck, UnknownCard) {
-  EXPECT_EQ(errorOf("GRID,1,,0.,0.,0.\nCQUAD4,5,1,1,2,3,4\n"), "bad.bdf:2: CQUAD4 5: unknown card");
+  EXPECT_EQ(errorOf("GRID,1,,0.,0.,0.\nCHEXA,5,1,1,2,3,4\n"), "bad.bdf:2: CHEXA 5: unknown card");
   EXPECT_EQ(errorOf("BEGIN BULK\nCORD2C,1,,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\n"),
             "bad.bdf:2: CORD2C 1: unknown card");
 }

@@ -75,7 +75,7 @@ TEST_F(Cli, GoodDeckSummaryAndExport) {
 }
 
 TEST_F(Cli, UnknownCard) {
-  expectDeckError(kGood + "CQUAD4,9,1,1,2,3,1\n", ".*deck\\.bdf:8: CQUAD4( 9)?: .*unknown");
+  expectDeckError(kGood + "CHEXA,9,1,1,2,3,1\n", ".*deck\\.bdf:8: CHEXA( 9)?: .*unknown");
 }
 
 TEST_F(Cli, MissingProperty) {
