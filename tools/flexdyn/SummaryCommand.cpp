@@ -24,8 +24,7 @@ void printDofs(const char* label, const std::vector<fem::Dof>& dofs) {
   if (dofs.empty()) return;
   std::cout << label << ":";
   const size_t shown = std::min<size_t>(dofs.size(), 24);
-  for (size_t i = 0; i < shown; ++i)
-    std::cout << (i ? ", " : " ") << fem::toString(dofs[i]);
+  for (size_t i = 0; i < shown; ++i) std::cout << (i ? ", " : " ") << fem::toString(dofs[i]);
   if (shown < dofs.size()) std::cout << ", ... (" << dofs.size() << " in all)";
   std::cout << '\n';
 }
@@ -56,14 +55,15 @@ int runSummary(const std::vector<std::string>& args) {
             << "units:    " << unitsLine(model.units) << '\n'
             << "grids:    " << model.grids.size()
             << "    coordinate systems: " << model.coordinateSystems.size() << '\n';
-  size_t cbar = 0, cbeam = 0;
-  for (const auto& [id, b] : model.beams)
-    (b.card == fem::BeamElement::Card::CBAR ? cbar : cbeam)++;
+  size_t cbar = 0, cbeam = 0, ctria3 = 0, cquad4 = 0;
+  for (const auto& [id, b] : model.beams) (b.card == fem::BeamElement::Card::CBAR ? cbar : cbeam)++;
+  for (const auto& [id, m] : model.membranes)
+    (m.card == fem::MembraneElement::Card::CTRIA3 ? ctria3 : cquad4)++;
   std::cout << "elements: CBAR " << cbar << ", CBEAM " << cbeam << ", CROD/CONROD "
-            << model.rods.size() << ", CSTRING " << model.strings.size() << ", CELAS "
-            << model.springs.size() << ", CBUSH " << model.bushes.size() << ", CONM2 "
-            << model.masses.size() << ", RBE2 " << model.rigids.size() << ", PRELOAD "
-            << model.preloads.size() << '\n'
+            << model.rods.size() << ", CSTRING " << model.strings.size() << ", CTRIA3 " << ctria3
+            << ", CQUAD4 " << cquad4 << ", CELAS " << model.springs.size() << ", CBUSH "
+            << model.bushes.size() << ", CONM2 " << model.masses.size() << ", RBE2 "
+            << model.rigids.size() << ", PRELOAD " << model.preloads.size() << '\n'
             << "mass:     " << (model.params.coupmass > 0 ? "coupled" : "lumped") << " (COUPMASS "
             << model.params.coupmass << "), WTMASS " << model.params.wtmass << '\n'
             << "DOFs:     g-set " << g.dofs.size() << ", RBE2-dependent " << a.dependent.size()
