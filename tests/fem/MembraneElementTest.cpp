@@ -196,8 +196,9 @@ TEST(MembraneElement, RigidBodyMotions) {
       }
       EXPECT_LT(err, 1e-12 * scale) << "rotation " << k;
     }
-    if (&mesh == &patches[2]) // quads of one frame: interior grids 5, 6 carry nothing
+    if (&mesh == &patches[2]) { // quads of one frame: interior grids 5, 6 carry nothing
       for (int a : {5, 6}) EXPECT_LT(p[a].norm(), 1e-12 * p[0].norm());
+    }
     // The mass: rho_s A on each translation, for either formulation.
     double area = 0;
     const Global lumped = assembleMesh(mesh, kSection, n, MassFormulation::Lumped);
