@@ -42,7 +42,7 @@ struct ControlLoop::System {
   std::unique_ptr<control::ControlBlock> block;
   Eigen::Index x0 = 0; // offset of its states in y: the block's, then the drives' work
   int nx = 0, nb = 0, g0 = 0, ng = 0;
-  std::vector<double> u, out, g;
+  std::vector<double> u, out;
   std::vector<int> crossed;
   std::vector<SignalInfo> signals;
   // Attitude control: the channels' axes, the sensor, the actuators.
@@ -89,7 +89,6 @@ ControlLoop::ControlLoop(CoupledSystem& structure, Guidance guidance)
     for (int a = 0; a < 3; ++a)
       orbitSignals_.push_back({std::string("position_") + kAxis[a], SignalKind::Length});
   position_.setZero();
-  velocity_.setZero();
   sunRateInertial_.setZero();
   sunPosition_ = Eigen::Vector3d::UnitX();
   ydWork_ = Eigen::VectorXd::Zero(ny_);
@@ -135,7 +134,6 @@ void ControlLoop::addSystem(std::unique_ptr<System> s) {
   s->ng = s->block->switchCount();
   s->u.assign(static_cast<std::size_t>(s->block->inputCount()), 0.0);
   s->out.assign(static_cast<std::size_t>(s->block->outputCount()), 0.0);
-  s->g.assign(static_cast<std::size_t>(s->ng), 0.0);
   s->crossed.assign(static_cast<std::size_t>(s->ng), 0);
   for (const std::string& n : s->block->stateNames()) s->signals.push_back({n, kindOf(n)});
   if (drive) s->signals.push_back({"motor_work", SignalKind::Energy});
@@ -329,9 +327,7 @@ void ControlLoop::guide(double t, const double* y) {
     reference_ = reference(t);
     if (guidance_.orbit) {
       const double ts = t * guidance_.timeScale; // seconds from the epoch
-      const control::OrbitState o = guidance_.orbit->state(ts);
-      position_ = o.position;
-      velocity_ = o.velocity;
+      position_ = guidance_.orbit->state(ts).position;
       if (!trackers_.empty()) {
         const control::SunPosition sp =
             control::sunPosition(guidance_.epochJulianDate + ts / 86400.0);
@@ -405,11 +401,16 @@ void ControlLoop::sense(double t, const double* y) {
       s.u[0] = s.commanded;
       s.u[1] = y[s.hinge + 1];
       s.u[2] = u[s.hinge];
-      if (s.kind == System::Kind::OnOffDrive)
-        s.u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s.appendage, s.axis);
       break;
     }
   }
+  readHoldingTorques();
+}
+
+void ControlLoop::readHoldingTorques() {
+  for (auto& s : systems_)
+    if (s->kind == System::Kind::OnOffDrive)
+      s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
 }
 
 void ControlLoop::actuate(double t, const double* y) {
@@ -503,9 +504,7 @@ EvaluationStatus ControlLoop::derivatives(double t, const double* y, double* ydo
   actuate(t, y);
   const EvaluationStatus st = sys_.derivatives(t, y, ydot);
   if (st != EvaluationStatus::Ok) return st;
-  for (auto& s : systems_)
-    if (s->kind == System::Kind::OnOffDrive)
-      s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
+  readHoldingTorques();
   blockRates(t, y, ydot + ny_);
   for (Eigen::Index i = ny_; i < ny_ + nx_; ++i)
     if (!std::isfinite(ydot[i])) return EvaluationStatus::NonFinite;
@@ -519,9 +518,7 @@ EvaluationStatus ControlLoop::events(double t, const double* y, double* g) {
     actuate(t, y);
     const EvaluationStatus st = sys_.derivatives(t, y, ydWork_.data());
     if (st != EvaluationStatus::Ok) return st;
-    for (auto& s : systems_)
-      if (s->kind == System::Kind::OnOffDrive)
-        s->u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s->appendage, s->axis);
+    readHoldingTorques();
   }
   for (auto& s : systems_)
     if (s->ng > 0) s->block->switching(t, y + s->x0, s->u.data(), g + s->g0);
@@ -565,6 +562,15 @@ void ControlLoop::onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& 
 
 std::vector<double> ControlLoop::breakpoints(double duration) const {
   std::vector<double> b = sys_.forceBreakpoints();
+  const std::vector<double> c = controlBreakpoints(duration);
+  b.insert(b.end(), c.begin(), c.end());
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+std::vector<double> ControlLoop::controlBreakpoints(double duration) const {
+  std::vector<double> b;
   for (const auto& s : systems_) {
     if (s->command.tracker < 0) { // a drive's command history: its steps and corners
       const std::vector<double> c = s->command.angle.breakpoints();
@@ -606,12 +612,11 @@ EvaluationStatus ControlLoop::snapshot(double t, const Eigen::VectorXd& y, Snaps
   // less c x F. The CMG's is a pure torque.
   const Eigen::Matrix3d C0 = CoupledSystem::attitude(y.data());
   const Eigen::Vector3d c = C0.transpose() * (sys_.centreOfMass(y.head(ny_)) - y.head<3>());
+  readHoldingTorques();
   for (auto& sp : systems_) {
     System& s = *sp;
-    if (s.kind == System::Kind::OnOffDrive) {
-      s.u[control::OnOffArrayDrive::HoldingTorque] = sys_.holdingTorque(s.appendage, s.axis);
+    if (s.kind == System::Kind::OnOffDrive) // its friction torque from the holding torque
       s.block->outputs(t, y.data() + s.x0, s.u.data(), s.out.data());
-    }
     Eigen::VectorXd v(static_cast<Eigen::Index>(s.signals.size()));
     Eigen::Index k = 0;
     switch (s.kind) {

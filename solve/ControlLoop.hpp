@@ -148,8 +148,9 @@ public:
   std::size_t trackerCount() const;
   const std::string& trackerName(std::size_t i) const;
   const std::vector<SignalInfo>& trackerSignals(std::size_t i) const;
-  /// The orbit's recorded signals (position, velocity) come after the systems' and trackers'.
-  bool hasOrbit() const { return guidance_.orbit.has_value(); }
+  /// The orbit's recorded signals (its position), after the systems' and trackers'; none without
+  /// an orbit.
+  const std::vector<SignalInfo>& orbitSignals() const { return orbitSignals_; }
 
   /// y = [ys; x(t0)]: every block initialised from the sensors at (t0, ys), hinges held where a
   /// drive starts stuck (their speeds zeroed in the returned state).
@@ -163,8 +164,10 @@ public:
   /// Each block's mode change at an event; a hinge that sticks is held (its speed zeroed) and
   /// one that slips released.
   void onEvent(double t, Eigen::VectorXd& y, const std::vector<int>& crossed);
-  /// The structure's force breakpoints, the drives' command-history breakpoints and the discrete
-  /// blocks' sample times up to `duration`.
+  /// The drives' command-history breakpoints and the discrete blocks' sample times up to
+  /// `duration`, sorted, without repeats.
+  std::vector<double> controlBreakpoints(double duration) const;
+  /// The structure's force breakpoints and the controlBreakpoints.
   std::vector<double> breakpoints(double duration) const;
   /// At a breakpoint: the discrete blocks whose sample time it is take their sample.
   void atBreakpoint(double t, Eigen::VectorXd& y);
@@ -187,6 +190,8 @@ private:
   void sense(double t, const double* y);
   /// Actuator outputs into the structure's generalized forces.
   void actuate(double t, const double* y);
+  /// The on-off drives' holding-torque inputs from the structure's last evaluation.
+  void readHoldingTorques();
   /// The blocks' state rates and the drives' work rates (nx values) at the present inputs.
   void blockRates(double t, const double* y, double* xdot) const;
   void addSystem(std::unique_ptr<System> s);
@@ -205,7 +210,7 @@ private:
   control::AttitudeState reference_;
   double guidedTime_ = std::numeric_limits<double>::quiet_NaN(); // guide()'s last t
   Eigen::Vector3d sunInertial_ = Eigen::Vector3d::UnitX(), sunRateInertial_, sunPosition_;
-  Eigen::Vector3d position_, velocity_;
+  Eigen::Vector3d position_;
   bool needsHolding_ = false;
   Eigen::VectorXd ydWork_, yWork_, jf0_, jf1_, q0_, q1_;
   std::vector<double> gWork_;

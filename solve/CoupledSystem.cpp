@@ -91,6 +91,7 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   for (int a = 0; a < 6; ++a)
     locked_[static_cast<std::size_t>(a)] = !station.rigidDofs[static_cast<std::size_t>(a)];
   const synth::ComponentModes* sc = station.component.get();
+  stationComponent_ = station.component; // stationPoint() reads it from here on
   ns_ = sc ? static_cast<Eigen::Index>(station.modes.size()) : 0;
   S_ = 6 + ns_;
   if (sc) {
@@ -146,20 +147,9 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
         p.Csj.determinant() < 0)
       throw CoupledSystemError(who + ": orientation is not a rotation");
 
-    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(6, ns_);
-    if (a.attachGrid) {
-      if (!sc) throw CoupledSystemError(who + ": attached at a grid but the station is rigid");
-      try {
-        p.h = synth::gridPosition(*sc, *a.attachGrid);
-      } catch (const std::invalid_argument&) {
-        throw CoupledSystemError(who + ": grid " + std::to_string(*a.attachGrid) +
-                                 " is not in the station");
-      }
-      P = gridModeShapes(*sc, *a.attachGrid, station.modes);
-    } else {
-      if (ns_ > 0) throw CoupledSystemError(who + ": a flexible station needs attach_grid");
-      p.h = a.attachPoint;
-    }
+    const StationPoint attach = stationPoint(a.attachGrid, a.attachPoint, who + " attachment");
+    p.h = attach.position;
+    const Eigen::MatrixXd& P = attach.shapes;
     p.B = Eigen::MatrixXd::Zero(6, S_); // y = [I, -h~, Phi_t; 0, I, Phi_r] [v; omega; xi_s']
     p.B.topLeftCorner<3, 3>().setIdentity();
     p.B.block<3, 3>(0, 3) = -skew(p.h);
@@ -258,10 +248,8 @@ CoupledSystem::CoupledSystem(synth::StationModel station, std::vector<AppendageI
   nu_ = offset;
   nq_ = nu_ + 1;
 
-  stationComponent_ = station.component;
   for (StationForce& f : forces) {
     Force F;
-    if (!f.grid && ns_ > 0) throw CoupledSystemError("a force on a flexible station must be at a grid");
     const StationPoint at = stationPoint(f.grid, f.point, "force");
     F.h = at.position;
     F.P = at.shapes;
@@ -294,13 +282,14 @@ StationPoint CoupledSystem::stationPoint(std::optional<std::int64_t> grid,
                                          const std::string& who) const {
   StationPoint at;
   if (!grid) {
-    if (ns_ > 0) throw CoupledSystemError(who + ": the station is flexible (give a grid)");
+    if (ns_ > 0) throw CoupledSystemError(who + " on a flexible station must be at a grid");
     at.position = point;
     at.shapes = Eigen::MatrixXd::Zero(6, 0);
     return at;
   }
   const std::string g = " at grid " + std::to_string(*grid);
-  if (!stationComponent_) throw CoupledSystemError(who + g + ": the station is rigid (give a point)");
+  if (!stationComponent_)
+    throw CoupledSystemError(who + g + ": the station is rigid (give a point)");
   try {
     at.position = synth::gridPosition(*stationComponent_, *grid);
   } catch (const std::invalid_argument&) {
@@ -316,8 +305,8 @@ void CoupledSystem::addWrench(const StationPoint& at, const Eigen::Vector3d& f,
   g.segment<3>(3) += at.position.cross(f) + m;
   const Eigen::Index ns = at.shapes.cols();
   if (ns > 0)
-    g.segment(6, ns).noalias() += at.shapes.topRows<3>().transpose() * f +
-                                  at.shapes.bottomRows<3>().transpose() * m;
+    g.segment(6, ns).noalias() +=
+        at.shapes.topRows<3>().transpose() * f + at.shapes.bottomRows<3>().transpose() * m;
 }
 
 void CoupledSystem::holdHinge(std::size_t j, Eigen::Index k, bool held) {
@@ -784,7 +773,8 @@ EvaluationStatus CoupledSystem::solveAccelerations() {
     if (st != EvaluationStatus::Ok) return st;
     for (Eigen::Index a = 0; a < m; ++a) {
       heldR_[a] = -udS_[held_[static_cast<std::size_t>(a)]];
-      for (Eigen::Index b = 0; b < m; ++b) heldA_(a, b) = heldY_(held_[static_cast<std::size_t>(a)], b);
+      for (Eigen::Index b = 0; b < m; ++b)
+        heldA_(a, b) = heldY_(held_[static_cast<std::size_t>(a)], b);
     }
     heldLlt_->compute(heldA_);
     if (heldLlt_->info() != Eigen::Success) return EvaluationStatus::SingularMass;

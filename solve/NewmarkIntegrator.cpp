@@ -185,10 +185,10 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   cq_ = h * beta_ / gamma_;
   p0_ = (h * (1.0 - beta_ / gamma_)) * un + (h * h * (0.5 - beta_ / gamma_)) * acc_;
   bool refreshed = false;
-  if (!matrixValid_ || std::abs(h - hMatrix_) > 1e-9 * h) { // h: print intervals round it
+  if (nx_ > 0) yNew_.tail(nx_) = y_.tail(nx_) + h * yd_.tail(nx_); // explicit Euler predictor
+  if (!matrixValid_ || std::abs(h - hMatrix_) > 1e-9 * h) {        // h: print intervals round it
     yNew_.segment(nq_, nu_) = un + h * vn;
     positions();
-    if (nx_ > 0) yNew_.tail(nx_) = y_.tail(nx_) + h * yd_.tail(nx_);
     if (!updateMatrix(h)) return StepStatus::SingularMass;
     refreshed = true;
   }
@@ -200,7 +200,6 @@ StepStatus NewmarkIntegrator::stepTo(double tEnd, std::optional<double> jump) {
   g_ = (h * (1.0 - gamma_) - w * alphaM_) * acc_ + w * vn;
   u_.noalias() = P_ * g_;
   u_ += un - (kappa * h) * du_;
-  if (nx_ > 0) yNew_.tail(nx_) = y_.tail(nx_) + h * yd_.tail(nx_); // explicit Euler predictor
   double previous = 0;
   for (int it = 0; it < maxIterations; ++it) {
     yNew_.segment(nq_, nu_) = u_;

@@ -483,7 +483,8 @@ StepStatus advanceWithEvents(NewmarkIntegrator& nm, ControlLoop* loop, double tE
     loop->onEvent(nm.time(), y, crossed);
     const EvaluationStatus es = nm.start(nm.time(), y);
     if (es != EvaluationStatus::Ok)
-      return es == EvaluationStatus::SingularMass ? StepStatus::SingularMass : StepStatus::NonFinite;
+      return es == EvaluationStatus::SingularMass ? StepStatus::SingularMass
+                                                  : StepStatus::NonFinite;
     if (!eval(ga)) return StepStatus::NonFinite;
   }
   return StepStatus::Ok;
@@ -508,16 +509,14 @@ void runNewmark(CoupledSystem& system, ControlLoop* loop, const Eigen::VectorXd&
   // step boundary. A cut within round-off of a print time (900 x 0.1 is not 90) is taken at
   // that time.
   std::vector<double> jumps = system.forceJumps();
-  std::vector<double> samples;
-  if (loop) {
-    const std::vector<double> forces = system.forceBreakpoints();
-    for (double b : loop->breakpoints(o.duration))
-      if (!std::binary_search(forces.begin(), forces.end(), b)) samples.push_back(b);
-    jumps.insert(jumps.end(), samples.begin(), samples.end());
-    std::sort(jumps.begin(), jumps.end());
-  }
-  const auto sample = [&](double t) { // a discrete controller's sample time: its new outputs
-    if (!loop || !std::binary_search(samples.begin(), samples.end(), t)) return EvaluationStatus::Ok;
+  const std::vector<double> samples =
+      loop ? loop->controlBreakpoints(o.duration) : std::vector<double>{};
+  jumps.insert(jumps.end(), samples.begin(), samples.end());
+  std::sort(jumps.begin(), jumps.end());
+  jumps.erase(std::unique(jumps.begin(), jumps.end()), jumps.end());
+  // A discrete controller's sample time (or a drive command's breakpoint): its new outputs.
+  const auto sample = [&](double t) {
+    if (!std::binary_search(samples.begin(), samples.end(), t)) return EvaluationStatus::Ok;
     Eigen::VectorXd y = nm.state();
     loop->atBreakpoint(nm.time(), y);
     return nm.start(nm.time(), y);

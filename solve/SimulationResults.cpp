@@ -152,10 +152,7 @@ struct SeriesBuilder {
     for (std::size_t k = 0; k < loop.systemCount(); ++k) group(loop.systemName(k), loop.signals(k));
     for (std::size_t k = 0; k < loop.trackerCount(); ++k)
       group(loop.trackerName(k), loop.trackerSignals(k));
-    if (loop.hasOrbit())
-      group("orbit", {{"position_x", SignalKind::Length},
-                      {"position_y", SignalKind::Length},
-                      {"position_z", SignalKind::Length}});
+    if (!loop.orbitSignals().empty()) group("orbit", loop.orbitSignals());
     add("/control/torque", {"x", "y", "z"}, u.force + "*" + u.length,
         [this](auto t, auto c) { return snap(t).controlTorque[c]; });
   }

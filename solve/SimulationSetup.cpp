@@ -117,6 +117,13 @@ std::vector<StationForce> buildForces(const Scenario& s, const synth::ComponentM
   return forces;
 }
 
+/// The index of the appendage named `name` (the scenario reader checked that there is one).
+std::size_t appendageOf(const CoupledSystem& sys, const std::string& name) {
+  std::size_t j = 0;
+  while (sys.appendageName(j) != name) ++j;
+  return j;
+}
+
 /// The structure's inertia about its centre of mass at rest, S axes: the rotational block of
 /// M(restState) (about O_S) moved to the centre of mass.
 Eigen::Matrix3d structureInertia(CoupledSystem& sys) {
@@ -159,11 +166,6 @@ std::unique_ptr<ControlLoop> buildControlLoop(const Scenario& s, CoupledSystem& 
                      "leave out sensor_grid (the station's axes)");
     return AttitudeSensor{grid};
   };
-  const auto appendageIndex = [&](const std::string& name) {
-    std::size_t j = 0;
-    while (sys.appendageName(j) != name) ++j; // the reader checked the name
-    return j;
-  };
   const ControlSpec& c = s.control;
 
   std::map<std::string, int> trackers;
@@ -171,7 +173,7 @@ std::unique_ptr<ControlLoop> buildControlLoop(const Scenario& s, CoupledSystem& 
     const SunTrackerSpec& t = c.sunTrackers[i];
     wire(t.at, "control.sun_tracker[" + std::to_string(i + 1) + "]", [&] {
       trackers[t.name] =
-          loop->addSunTracker(t.name, appendageIndex(t.appendage), t.arrayNormal, t.startPointed);
+          loop->addSunTracker(t.name, appendageOf(sys, t.appendage), t.arrayNormal, t.startPointed);
     });
   }
   for (std::size_t i = 0; i < c.reactionJets.size(); ++i) {
@@ -220,7 +222,7 @@ std::unique_ptr<ControlLoop> buildControlLoop(const Scenario& s, CoupledSystem& 
     } else {
       command.angle = ForceHistory::parse(d.command, s.file.parent_path()); // checked when read
     }
-    const std::size_t j = appendageIndex(d.appendage);
+    const std::size_t j = appendageOf(sys, d.appendage);
     wire(d.at, key, [&] {
       if (d.onOff)
         loop->addOnOffDrive(d.name, d.onOffParameters, j, d.axis, std::move(command));
@@ -496,8 +498,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
   fill(y, nq + 6, ic.stationModeRates, sys.stationModeCount(), ic.stationModeRatesAt,
        "initial.station_mode_rates", "station modes");
   for (const auto& [name, ai] : ic.appendages) {
-    std::size_t j = 0;
-    while (sys.appendageName(j) != name) ++j;
+    const std::size_t j = appendageOf(sys, name);
     const std::string key = "initial." + name;
     for (std::size_t k = 0; k < ai.hingeAngles.size(); ++k)
       y[sys.hingeOffset(j) + 1 + static_cast<Eigen::Index>(k)] = ai.hingeAngles[k];

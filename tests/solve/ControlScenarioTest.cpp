@@ -272,7 +272,7 @@ TEST_F(ControlScenarioTest, SetUpBuildsTheLoop) {
   EXPECT_EQ(loop.systemName(3), "seasonal");
   ASSERT_EQ(loop.trackerCount(), 1u);
   EXPECT_EQ(loop.trackerName(0), "tracker");
-  EXPECT_TRUE(loop.hasOrbit());
+  EXPECT_EQ(loop.orbitSignals().size(), 3u); // the orbit position
   EXPECT_GT(loop.stateSize(), loop.structureSize());
   // A scenario without control sections has no loop.
   EXPECT_FALSE(solve::buildSimulation(parse(kJets.substr(0, kJets.find("[[control")))).loop);
