@@ -66,22 +66,78 @@ flexdyn_library(flexdyn_solve solve flexdyn_synth flexdyn_control SUNDIALS::cvod
                 tomlplusplus::tomlplusplus)
 set(FLEXDYN_TOP flexdyn_solve)
 
+# Optional SLEPc engine under MPI (mpi/, docs/performance.md "Engines"): built when MPI, PETSc and
+# SLEPc are found (pkg-config PETSc / SLEPc, also under Debian's /usr/lib/petscdir, slepcdir).
+set(FLEXDYN_WITH_SLEPC AUTO CACHE STRING "Build the SLEPc engine: AUTO (when found), ON, OFF")
+set_property(CACHE FLEXDYN_WITH_SLEPC PROPERTY STRINGS AUTO ON OFF)
+set(FLEXDYN_HAVE_SLEPC OFF)
+if(NOT FLEXDYN_WITH_SLEPC STREQUAL "OFF")
+  find_package(MPI COMPONENTS C)
+  find_package(PkgConfig)
+  if(PKG_CONFIG_FOUND)
+    foreach(dir /usr/lib/petscdir/petsc-real /usr/lib/slepcdir/slepc-real)
+      set(ENV{PKG_CONFIG_PATH} "$ENV{PKG_CONFIG_PATH}:${dir}/lib/pkgconfig")
+    endforeach()
+    pkg_check_modules(PETSC IMPORTED_TARGET PETSc)
+    pkg_check_modules(SLEPC IMPORTED_TARGET SLEPc)
+  endif()
+  if(MPI_C_FOUND AND PETSC_FOUND AND SLEPC_FOUND)
+    set(FLEXDYN_HAVE_SLEPC ON)
+  elseif(FLEXDYN_WITH_SLEPC STREQUAL "ON")
+    message(FATAL_ERROR "FLEXDYN_WITH_SLEPC=ON but MPI, PETSc or SLEPc is missing: install "
+                        "libslepc-real-dev (tools/setup-deps)")
+  endif()
+endif()
+message(STATUS "flexdyn: SLEPc engine ${FLEXDYN_HAVE_SLEPC}")
+if(FLEXDYN_HAVE_SLEPC)
+  # PETSc's parallel MUMPS and MPI export the same symbols as the sequential MUMPS and its MPI
+  # stubs that flexdyn_eigen links, so PETSc lives in a module loaded with its own symbol scope
+  # (mpi/detail/BackendLoader.cpp); flexdyn_mpi is the part linked into the programs.
+  file(GLOB backend_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mpi/detail/backend/*.cpp)
+  add_library(flexdyn_slepc_backend MODULE ${backend_srcs})
+  target_include_directories(flexdyn_slepc_backend PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(flexdyn_slepc_backend PRIVATE PkgConfig::SLEPC PkgConfig::PETSC
+                        MPI::MPI_C)
+  set_target_properties(flexdyn_slepc_backend PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                        ${CMAKE_BINARY_DIR}/lib)
+  file(GLOB mpi_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mpi/*.cpp
+       ${CMAKE_SOURCE_DIR}/mpi/detail/*.cpp)
+  add_library(flexdyn_mpi STATIC ${mpi_srcs})
+  set_target_properties(flexdyn_mpi PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(flexdyn_mpi PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(flexdyn_mpi PUBLIC flexdyn_eigen ${CMAKE_DL_LIBS})
+  target_compile_definitions(flexdyn_mpi PUBLIC FLEXDYN_HAVE_SLEPC=1 PRIVATE
+                             FLEXDYN_SLEPC_BACKEND="$<TARGET_FILE:flexdyn_slepc_backend>")
+  add_dependencies(flexdyn_mpi flexdyn_slepc_backend)
+endif()
+
 file(GLOB_RECURSE tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/flexdyn/*.cpp)
 add_executable(flexdyn ${tool_srcs})
 target_link_libraries(flexdyn PRIVATE ${FLEXDYN_TOP} Boost::program_options)
+if(FLEXDYN_HAVE_SLEPC)
+  target_link_libraries(flexdyn PRIVATE flexdyn_mpi)
+  # Position-independent code reaches libc's environ through the GOT: no copy in the program,
+  # which Open MPI, loaded with its own symbol scope, would not see (mpi/detail/BackendLoader).
+  target_compile_options(flexdyn PRIVATE -fPIC)
+endif()
 target_compile_definitions(flexdyn PRIVATE FLEXDYN_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 include(GoogleTest)
 # One test executable per test file (tests/<module>/<Name>Test.cpp -> test_<module>_<Name>Test),
 # so that a module's tests build and fail independently.
-foreach(module fem eigen synth control solve tools)
+set(test_modules fem eigen synth control solve tools)
+if(FLEXDYN_HAVE_SLEPC)
+  list(APPEND test_modules mpi)
+  set(test_libs_mpi flexdyn_mpi)
+endif()
+foreach(module ${test_modules})
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*Test.cpp)
   foreach(src ${test_srcs})
     get_filename_component(stem ${src} NAME_WE)
     set(target test_${module}_${stem})
     add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE ${FLEXDYN_TOP} GTest::gtest_main)
+    target_link_libraries(${target} PRIVATE ${FLEXDYN_TOP} ${test_libs_${module}} GTest::gtest_main)
     target_compile_definitions(${target} PRIVATE
       FLEXDYN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       FLEXDYN_BINARY="$<TARGET_FILE:flexdyn>")
@@ -89,3 +145,15 @@ foreach(module fem eigen synth control solve tools)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
   endforeach()
 endforeach()
+if(TARGET test_mpi_SlepcEngineTest)
+  # The same tests on two ranks: the SLEPc engine distributed, the default engine on each rank.
+  set(mpirun_flags)
+  if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI") # two ranks on fewer cores, CI runs as root
+    set(mpirun_flags --oversubscribe --allow-run-as-root)
+  endif()
+  add_test(NAME SlepcEngine.mpirun2
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${mpirun_flags}
+                   $<TARGET_FILE:test_mpi_SlepcEngineTest>)
+  set_tests_properties(SlepcEngine.mpirun2 PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
+                       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()

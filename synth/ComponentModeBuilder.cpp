@@ -197,8 +197,11 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   ro.progress = o.progress;
   // The deck's PRELOAD cards stiffen (or soften) the structure: K + K_G (Figure 26).
   const SparseMatrix K = a.KG.nonZeros() > 0 ? SparseMatrix(a.K + a.KG) : a.K;
-  eig::RealModeSolver solver(K, a.M, ro);
-  if (solver.finiteModes() == 0)
+  std::optional<eig::RealModeSolver> solver; // the default engine, unless o.engine is set
+  if (!o.engine) solver.emplace(K, a.M, ro);
+  // rank(M) bound: the solver's, else the DOFs with mass (what it uses above 300 DOFs).
+  const Index finiteModes = solver ? solver->finiteModes() : (a.M.diagonal().array() > 0.0).count();
+  if (finiteModes == 0)
     throw ModeExtractionError("no mass on any of the " + std::to_string(a.dofs.size()) +
                               " a-set DOFs: give the elements a density (MAT1 RHO) or add CONM2");
   eig::ModeRequest request = modeRequest(model, o);
@@ -208,13 +211,13 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
                               std::to_string(requested) + ")");
   if (request.kind == eig::ModeRequest::Kind::Lowest) {
     // As many as rank(M) or more: every finite mode (as EIGRL ND beyond the a-set).
-    const int finite = static_cast<int>(solver.finiteModes());
+    const int finite = static_cast<int>(finiteModes);
     rep.everyMode = requested >= finite;
     requested = std::min(requested, finite);
     // One mode beyond the rigid ones, so that a mechanism shows as an extra zero mode.
     request.count = std::min(std::max<int>(requested, static_cast<int>(r) + 1), finite);
   }
-  eig::RealModeResult res = solver.solve(request);
+  eig::RealModeResult res = solver ? solver->solve(request) : o.engine(K, a.M, request, ro);
   if (res.status == eig::SolveStatus::FactorizationFailed)
     throw ModeExtractionError(
         "eigensolver: " + res.message +

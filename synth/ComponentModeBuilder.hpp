@@ -9,6 +9,7 @@
 #include "fem/StructuralMatrices.hpp"
 #include "synth/ComponentModes.hpp"
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -34,6 +35,12 @@ struct ModeExtractionOptions {
   double damping = 0.0;               // structural damping g for every mode
   std::optional<Units> units;         // overrides the deck's "$ flexdyn units:" line
   eig::ProgressCallback progress;
+  /// Another real-mode engine in place of eig::RealModeSolver (e.g. the SLEPc engine under MPI,
+  /// mpi/SlepcModeSolver.hpp), with its contract: the a-set K and M, the request, the options.
+  std::function<eig::RealModeResult(const Eigen::SparseMatrix<double>& K,
+                                    const Eigen::SparseMatrix<double>& M, const eig::ModeRequest&,
+                                    const eig::RealModeOptions&)>
+      engine;
 };
 
 struct ModeExtractionReport {

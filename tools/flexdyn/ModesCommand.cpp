@@ -3,6 +3,7 @@
 #include "DeckInput.hpp"
 #include "AtomicOutput.hpp"
 #include "MatrixExport.hpp"
+#include "ModeEngine.hpp"
 #include "ModeTable.hpp"
 #include "Options.hpp"
 #include "SpinArguments.hpp"
@@ -158,7 +159,12 @@ int runModes(const std::vector<std::string>& args) {
       "also write the a-set K, M, K_G (Matrix Market) and dofs.csv into this new directory")(
       "prestress-load", po::value<int>(),
       "add the differential stiffness of a static solve under FORCE/MOMENT/LOAD set SID "
-      "(default: the deck's PRESTAT)")("quiet,q", "no progress on stderr");
+      "(default: the deck's PRESTAT)")(
+      "engine", po::value<std::string>()->default_value("arpack"),
+      "real-mode engine: arpack (ARPACK shift-invert on CHOLMOD/MUMPS, one machine) | slepc "
+      "(SLEPc Krylov-Schur spectrum slicing on MUMPS's parallel LDL^T: mpirun -n N flexdyn "
+      "modes ... --engine slepc; rank 0 prints and writes; docs/performance.md)")(
+      "quiet,q", "no progress on stderr");
   po::positional_options_description pos;
   pos.add("deck", 1);
   po::variables_map vm;
@@ -177,6 +183,14 @@ int runModes(const std::vector<std::string>& args) {
     throw UsageError{"--fmax must be a positive frequency [Hz]"};
   if (const double g = vm["damping"].as<double>(); !(g >= 0 && std::isfinite(g)))
     throw UsageError{"--damping must be a finite g >= 0"};
+  if (vm["engine"].as<std::string>() == "slepc" && spinRequested(vm))
+    throw UsageError{"--engine slepc computes real modes only: complex (spin) modes need the "
+                     "default engine"};
+  ModeEngine engine(vm["engine"].as<std::string>());
+  if (!engine.isRoot()) { // other ranks work in the solve, quietly
+    std::cout.setstate(std::ios::badbit);
+    std::cerr.setstate(std::ios::badbit);
+  }
 
   const fem::Model model = readCommandDeck(vm["deck"].as<std::string>(), "modes");
   const bool quiet = vm.count("quiet") > 0;
@@ -191,8 +205,11 @@ int runModes(const std::vector<std::string>& args) {
   if (vm.count("units")) o.units = parseUnits(vm["units"].as<std::string>());
   o.normalization = vm["normalize"].as<std::string>();
   o.damping = vm["damping"].as<double>();
-  if (!quiet)
+  if (!quiet && engine.isRoot())
     o.progress = [](const std::string& m) { std::cerr << "flexdyn modes: " << m << '\n'; };
+  engine.install(o);
+  if (o.progress && engine.distributed())
+    o.progress("SLEPc engine on " + std::to_string(engine.ranks()) + " MPI rank(s)");
 
   // The spin options are checked before any work.
   std::optional<synth::SpinOptions> spin;
@@ -218,7 +235,7 @@ int runModes(const std::vector<std::string>& args) {
                                                : std::nullopt;
   const std::optional<fem::StaticPrestress> prestress =
       fem::addStaticPrestress(model, prestressLoad, g, a);
-  if (vm.count("export-matrices")) {
+  if (vm.count("export-matrices") && engine.isRoot()) {
     exportMatrices(a, vm["export-matrices"].as<std::string>());
     if (!quiet)
       std::cerr << "flexdyn modes: matrices written to " << vm["export-matrices"].as<std::string>()
@@ -235,6 +252,7 @@ int runModes(const std::vector<std::string>& args) {
     }
   }();
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
+  if (!engine.isRoot()) return 0; // rank 0 writes the database
 
   std::optional<synth::GeometricStiffnessReport> stiffReport;
   if (c.boundary == synth::Boundary::Cantilever && !vm.count("no-geometric-stiffness")) {
