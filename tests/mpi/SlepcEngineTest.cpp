@@ -53,9 +53,9 @@ SlepcEnvironment* const environment =
 
 fem::Model latticeModel(bool clampBase) {
   fem::LatticeSpec spec;
-  spec.nx = 3;
-  spec.ny = 3;
-  spec.nz = 6;
+  spec.nx = 5;
+  spec.ny = 5;
+  spec.nz = 8;
   spec.clampBase = clampBase;
   return fem::readDeckText(fem::latticeDeck(spec), "lattice.bdf");
 }
