@@ -154,6 +154,11 @@ if(TARGET test_mpi_SlepcEngineTest)
   add_test(NAME SlepcEngine.mpirun2
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${mpirun_flags}
                    $<TARGET_FILE:test_mpi_SlepcEngineTest>)
-  set_tests_properties(SlepcEngine.mpirun2 PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
+  # flexdyn modes --engine slepc under mpirun against the default engine, through the program.
+  add_test(NAME SlepcEngine.cliMpirun2
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/mpi/slepc_modes_cli.sh $<TARGET_FILE:flexdyn>
+                   ${MPIEXEC_EXECUTABLE} ${mpirun_flags})
+  set_tests_properties(SlepcEngine.mpirun2 SlepcEngine.cliMpirun2 PROPERTIES LABELS mpi
+                       TIMEOUT 120 ENVIRONMENT
                        "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
