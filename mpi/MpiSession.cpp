@@ -4,6 +4,7 @@
 #include "mpi/detail/BackendLoader.hpp"
 
 #include <exception>
+#include <string>
 
 namespace flexdyn::mpi {
 

@@ -19,9 +19,6 @@
 
 #include <Eigen/SparseCore>
 
-#include <cstdint>
-#include <vector>
-
 namespace flexdyn::mpi {
 
 struct SlepcModeOptions {
