@@ -3,11 +3,13 @@
 #include "eigen/MatrixNorms.hpp"
 
 #include "eigen/EigenError.hpp"
+#include "eigen/detail/BlockKrylovSchur.hpp"
 #include "eigen/detail/LanczosRun.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -40,6 +42,7 @@ namespace {
 
 using Index = Eigen::Index;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kRayleighRitzGroup = 24; // vectors per refining Rayleigh–Ritz problem
 
 double omegaSquared(double hz) {
   return std::pow(2.0 * std::numbers::pi * hz, 2);
@@ -168,81 +171,122 @@ struct SolveSession {
 
   struct Window {
     int converged = 0;
-    double bottom = kInf, top = -kInf;
+    double bottom = kInf, top = -kInf; ///< span of the converged, refined eigenvalues
   };
 
-  /// Lanczos about the current shift; purify, refine and merge the converged pairs in
-  /// [lower, upper). Returns the span of converged Ritz values (all of them).
-  Window lanczos(int nev, bool& arpackError) {
-    // range(OP) has dimension rank(M) ≤ (DOFs with mass): a Lanczos basis cannot be longer.
-    const int dim = static_cast<int>(std::min<Index>(n, s.finiteModes_));
-    const int nevRun = std::clamp(nev, 1, std::max(1, dim - 1));
-    const int ncv =
-        std::min(dim, std::max(static_cast<int>(std::ceil(opt.lanczosBasisFactor * nevRun)) + 1,
-                               nevRun + 20));
+  /// Found modes in [a, b]: the locked set of a run, so that it finds new ones.
+  std::vector<const Pair*> lockedIn(double a, double b) const {
+    std::vector<const Pair*> near;
+    for (const Pair& p : found)
+      if (p.lambda >= a && p.lambda <= b) near.push_back(&p);
+    return near;
+  }
+
+  /// One block Krylov–Schur run about the current shift for the nev eigenvalues nearest it on
+  /// `side`, M-orthogonal to the found modes in [lockFrom, lockTo]; refine and merge the
+  /// converged pairs in [lower, upper).
+  Window run(int nev, detail::WantedSide side, double lockFrom, double lockTo) {
     const double sigma = op.shift();
-    const auto run = dim < 2 ? detail::oneVectorRun(op, s.K_, s.M_, startVector())
-                             : detail::runShiftInvertLanczos(op, s.M_, nevRun, ncv, opt.tolerance,
-                                                             opt.maxIterations, startVector());
+    // range(OP) has dimension rank(M) ≤ (DOFs with mass): a basis cannot be longer.
+    const Index dim = std::min<Index>(n, s.finiteModes_);
+    const std::vector<const Pair*> locked = lockedIn(lockFrom, lockTo);
+    Eigen::MatrixXd L(n, static_cast<Index>(locked.size()));
+    for (std::size_t j = 0; j < locked.size(); ++j) L.col(static_cast<Index>(j)) = locked[j]->phi;
+    const Index space = dim - L.cols();
+    Window w;
+    if (space < 1 || nev < 1) return w;
+    Eigen::MatrixXd Y;
+    Eigen::VectorXd lambdaY;
+    if (dim < 2) {
+      const auto one = detail::oneVectorRun(op, s.K_, s.M_, startVector());
+      res.operatorApplications += one.operatorApplications;
+      Y = one.vectors;
+      lambdaY = one.eigenvalues;
+    } else {
+      detail::BlockKrylovOptions bo;
+      bo.nev = static_cast<int>(std::min<Index>(nev, std::max<Index>(1, space - 1)));
+      bo.side = side;
+      bo.blockSize = opt.blockSize;
+      bo.maxBasis = static_cast<int>(std::ceil(opt.lanczosBasisFactor * bo.nev));
+      bo.tolerance = opt.tolerance > 0.0 ? opt.tolerance : std::numeric_limits<double>::epsilon();
+      bo.maxRestarts = opt.maxIterations;
+      bo.seed = opt.seed + static_cast<std::uint64_t>(runIndex);
+      const auto t0 = std::chrono::steady_clock::now();
+      const detail::BlockKrylovRun r = detail::runBlockKrylovSchur(op, s.M_, bo, L, space);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      res.iterations += r.restarts;
+      res.operatorApplications += r.operatorApplications;
+      if (!r.complete) anyNotConverged = true;
+      Y = r.vectors;
+      lambdaY = r.eigenvalues;
+      log("block Krylov-Schur at sigma = " + fmt(sigma) + " (" + toString(side) +
+          "): nev = " + std::to_string(bo.nev) + ", block " + std::to_string(opt.blockSize) + ", " +
+          std::to_string(r.converged) + " converged in " + std::to_string(r.restarts) +
+          " restarts, " + std::to_string(r.blockSolves) + " block solves (" +
+          std::to_string(r.operatorApplications) + " vectors), basis " +
+          std::to_string(r.basisColumns) + ", " + std::to_string(L.cols()) + " locked, " +
+          fmt(seconds) + " s");
+    }
     ++runIndex;
     ++res.lanczosRuns;
-    res.iterations += run.iterations;
-    res.operatorApplications += run.operatorApplications;
-    Window w;
-    w.converged = run.converged;
-    if (run.info < 0 || run.info == 3 || run.extractInfo != 0) {
-      arpackError = run.info < 0 || run.extractInfo != 0;
-      if (arpackError)
-        res.message = "ARPACK error at sigma = " + fmt(sigma) + " (dsaupd info " +
-                      std::to_string(run.info) + ", dseupd info " +
-                      std::to_string(run.extractInfo) + ", n = " + std::to_string(n) +
-                      ", nev = " + std::to_string(nevRun) + ", ncv = " + std::to_string(ncv) + ")";
-      log("Lanczos at sigma = " + fmt(sigma) + ": ARPACK info " + std::to_string(run.info) +
-          ", dseupd info " + std::to_string(run.extractInfo));
-      if (!arpackError) anyNotConverged = true;
-      return w;
-    }
-    if (run.info == 1 || run.converged < nevRun) anyNotConverged = true;
-    // One more application of OP to every Ritz vector: z ← (K − σM)⁻¹ M z. Null(M)
-    // components (ω² = ∞) are annihilated by M, the others kept (one inverse-iteration step).
-    // It amplifies, by ν_j/ν_i, what a far-from-σ vector holds of the modes nearest σ; those
-    // are in the same Ritz set, so a Rayleigh–Ritz projection on the set removes it again.
-    // All of them in one block solve (BLAS-3 on the factor).
-    Eigen::MatrixXd Z(n, run.converged);
+    const Index c = Y.cols();
+    w.converged = static_cast<int>(c);
+    if (c == 0) return w;
+    // One more application of OP to every Ritz vector, z ← (K − σM)⁻¹ M y, in one block
+    // solve: it annihilates null(M) components (ω² = ∞) and damps the high modes that
+    // rounding leaves in y. It also amplifies, by ν_j/ν_i, what y holds of a mode j nearer σ:
+    // a Rayleigh–Ritz projection on each group of near eigenvalues (the locked modes among
+    // them) takes that out again. Groups, not the whole set: the small dense problem's error
+    // is relative to its largest eigenvalue.
+    const Index l = L.cols();
+    Eigen::MatrixXd Z(n, c + l);
     {
-      const Eigen::MatrixXd MV = s.M_ * run.vectors;
-      op.performOp(MV.data(), Z.data(), run.converged);
-      res.operatorApplications += run.converged;
+      const Eigen::MatrixXd MY = s.M_ * Y;
+      op.performOp(MY.data(), Z.data(), c);
+      res.operatorApplications += static_cast<int>(c);
     }
-    Index kept = 0;
-    for (int k = 0; k < run.converged; ++k) {
-      if (!std::isfinite(run.eigenvalues(k))) continue;
-      const double mnorm2 = mDot(Z.col(k), Z.col(k));
-      if (!(mnorm2 > 0.0) || !std::isfinite(mnorm2)) continue;
-      Z.col(kept) = Z.col(k) / std::sqrt(mnorm2);
-      ++kept;
-    }
-    if (kept > 0) {
-      // Rayleigh–Ritz on span(Z): (ZᵀKZ) q = θ (ZᵀMZ) q; small dense problem.
-      Z.conservativeResize(n, kept);
-      const Eigen::MatrixXd KZ = s.K_ * Z, MZ = s.M_ * Z;
-      Eigen::MatrixXd A = Z.transpose() * KZ, B = Z.transpose() * MZ;
+    Z.rightCols(l) = L;
+    std::vector<std::pair<double, Index>> items; // (λ, column of Z), ascending λ
+    for (Index k = 0; k < c; ++k) items.push_back({lambdaY(k), k});
+    for (Index j = 0; j < l; ++j)
+      items.push_back({locked[static_cast<std::size_t>(j)]->lambda, c + j});
+    std::sort(items.begin(), items.end());
+    for (std::size_t i = 0; i < items.size();) {
+      // Up to kRayleighRitzGroup items, and never a boundary inside a cluster.
+      std::size_t j = i + 1;
+      while (j < items.size() && (j - i < kRayleighRitzGroup ||
+                                  items[j].first - items[j - 1].first <=
+                                      1e-3 * std::abs(items[j].first) + margin(items[j].first)))
+        ++j;
+      std::vector<Index> cols;
+      bool fresh = false;
+      for (std::size_t g = i; g < j; ++g) {
+        const Index col = items[g].second;
+        const double mnorm2 = mDot(Z.col(col), Z.col(col));
+        if (!(mnorm2 > 0.0) || !std::isfinite(mnorm2)) continue;
+        Z.col(col) /= std::sqrt(mnorm2);
+        cols.push_back(col);
+        fresh = fresh || col < c;
+      }
+      i = j;
+      if (!fresh) continue; // locked modes only
+      // Rayleigh–Ritz on the group: (GᵀKG) q = θ (GᵀMG) q.
+      Eigen::MatrixXd G = Z(Eigen::all, cols);
+      const Eigen::MatrixXd KG = s.K_ * G, MG = s.M_ * G;
+      Eigen::MatrixXd A = G.transpose() * KG, B = G.transpose() * MG;
       A = 0.5 * (A + A.transpose()).eval();
       B = 0.5 * (B + B.transpose()).eval();
       Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rr(A, B);
-      if (rr.info() == Eigen::Success) Z = Z * rr.eigenvectors(); // ZᵀMZ = I
-      for (Index k = 0; k < kept; ++k) {
+      if (rr.info() == Eigen::Success) G = G * rr.eigenvectors(); // GᵀMG = I
+      for (Index k = 0; k < G.cols(); ++k) {
         const double lambda = rr.info() == Eigen::Success ? rr.eigenvalues()(k) : A(k, k);
         w.bottom = std::min(w.bottom, lambda);
         w.top = std::max(w.top, lambda);
         if (lambda < lower || lambda >= upper) continue;
-        merge(lambda, Z.col(k));
+        merge(lambda, G.col(k));
       }
     }
-    log("Lanczos at sigma = " + fmt(sigma) + ": nev = " + std::to_string(nevRun) +
-        ", ncv = " + std::to_string(ncv) + ", " + std::to_string(run.converged) + " converged in " +
-        std::to_string(run.iterations) + " restarts (" + std::to_string(run.operatorApplications) +
-        " solves); " + std::to_string(found.size()) + " modes held");
     return w;
   }
 
@@ -255,77 +299,116 @@ struct SolveSession {
     return l[count - 1];
   }
 
-  double aboveTop(double lambda) const {
-    return lambda + opt.sturmMargin * std::abs(lambda) + opt.sturmMargin * lambdaRef;
+  double margin(double lambda) const {
+    return opt.sturmMargin * std::abs(lambda) + opt.sturmMargin * lambdaRef;
+  }
+  double aboveTop(double lambda) const { return lambda + margin(lambda); }
+
+  /// A shift in the widest relative gap among the farthest 30 % of `lambdas` (ordered from the
+  /// current shift outward), so that the next factor sits between eigenvalues, not on one.
+  /// With no gap of 1 % (one mode, or a cluster such as the rigid-body modes), half as far
+  /// again beyond the last as it is from the current shift.
+  double gapShift(const std::vector<double>& lambdas) const {
+    const std::size_t m = lambdas.size();
+    const double beyond = lambdas.back() + 0.5 * (lambdas.back() - op.shift());
+    if (m < 2) return beyond;
+    const std::size_t gaps = std::max<std::size_t>(1, (3 * (m - 1)) / 10);
+    double best = -1.0, shift = 0.0;
+    for (std::size_t i = m - 1 - gaps; i + 1 < m; ++i) {
+      const double a = lambdas[i], b = lambdas[i + 1];
+      const double g = std::abs(a - b) / (std::abs(a) + std::abs(b) + lambdaRef);
+      if (g > best) {
+        best = g;
+        shift = 0.5 * (a + b);
+      }
+    }
+    return best >= 0.01 ? shift : beyond;
   }
 
-  /// Shift sweep. The factor at `lower` is current, with Sturm count Sa. All eigenvalues in
-  /// [lower, upper) are collected; a bracket [lower, σ) is accepted once the modes found in it
-  /// equal S(σ) − S(lower). For Lowest requests `upper` is set once `count` modes are held.
-  SolveStatus sweep(Index Sa, int lowestCount) {
-    double sigma = op.shift(), verified = sigma;
-    Index Ssigma = Sa;
-    int nev = lowestCount > 0 ? std::min(lowestCount, opt.maxNevPerRun) : opt.batchSize;
-    int reruns = 0, shifts = 1, runs = 0;
-    const int maxRuns = 3 * opt.maxShifts;
+  /// Factor at `sigma` for a slice's count. Sets `st` on failure.
+  bool countAt(double sigma, int& shifts, SolveStatus& st) {
+    if (++shifts > opt.maxShifts) {
+      st = SolveStatus::MissingModes;
+      return false;
+    }
+    // Below zero K − σM is positive definite unless K is not: LLᵀ first, as at σ₀.
+    const FactorStatus fs = factor(sigma, sigma < 0.0 ? FactorKind::Auto : FactorKind::LDLt);
+    if (fs == FactorStatus::Success) return true;
+    res.message = "factorisation at sigma = " + fmt(sigma) + ": " + toString(fs);
+    st = SolveStatus::FactorizationFailed;
+    return false;
+  }
+
+  /// The slice [a, b) holds `want` eigenvalues by the counts: runs on `side` of the current
+  /// shift find what is missing (fresh start blocks, the found modes locked). Success, or why
+  /// not.
+  SolveStatus verifySlice(double a, double b, Index want, detail::WantedSide side) {
+    for (int rerun = 0;; ++rerun) {
+      const Index have = countFound(a, b);
+      if (have == want) {
+        log("Sturm: " + std::to_string(want) + " eigenvalues in [" + fmt(a) + ", " + fmt(b) +
+            "), all found");
+        return SolveStatus::Success;
+      }
+      if (have > want) {
+        res.message = "Sturm count " + std::to_string(want) + " in [" + fmt(a) + ", " + fmt(b) +
+                      ") but " + std::to_string(have) + " modes found";
+        return SolveStatus::SturmMismatch;
+      }
+      log("Sturm: " + std::to_string(want) + " eigenvalues in [" + fmt(a) + ", " + fmt(b) + "), " +
+          std::to_string(have) + " found");
+      if (rerun == 3) return SolveStatus::MissingModes;
+      const double d = b - a;
+      run(static_cast<int>(want - have), side, a - d, b + d);
+    }
+  }
+
+  /// Bottom-up sweep. The factor at `lower` (count Sa) is current. Lowest-N (count > 0): the
+  /// count-th mode and those below it. A range (count = 0): every mode in [lower, upper), whose
+  /// count Sb was taken at `upper` before. Each run finds the modes just above its shift; the
+  /// next shift counts the slice below it and then finds the modes above it: one
+  /// factorisation per shift, each used for a count and for a run.
+  SolveStatus sweepUp(Index Sa, int count, Index Sb) {
+    double verified = lower, previous = lower;
+    int shifts = 1;
+    SolveStatus st = SolveStatus::Success;
+    const bool range = count == 0;
     for (;;) {
-      if (++runs > maxRuns) return SolveStatus::MissingModes;
-      bool arpackError = false;
-      const Window w = lanczos(nev, arpackError);
-      if (arpackError) return SolveStatus::ArpackError;
-      if (lowestCount > 0 && upper == kInf) {
-        const double l = lambdaOfRank(lowestCount);
-        if (l < kInf) upper = aboveTop(l);
-      }
-      double next = kInf;
-      if (sigma > verified) {
-        const Index have = countFound(lower, sigma), want = Ssigma - Sa;
-        if (have > want) {
-          res.message = "Sturm count " + std::to_string(want) + " below " + fmt(sigma) + " but " +
-                        std::to_string(have) + " modes found";
-          return SolveStatus::SturmMismatch;
-        }
-        if (have < want) {
-          log("Sturm: " + std::to_string(want) + " eigenvalues in [" + fmt(lower) + ", " +
-              fmt(sigma) + "), " + std::to_string(have) + " found");
-          if (reruns < 2) { // widen the window about the same shift, fresh start vector
-            ++reruns;
-            nev = std::min<int>(
-                static_cast<int>(n) - 1,
-                std::min(2 * opt.maxNevPerRun, nev + static_cast<int>(want - have) + nev / 2));
-            continue;
-          }
-          next = 0.5 * (verified + sigma); // bisect the gap [verified, σ)
-        } else {
-          verified = sigma;
-          log("Sturm: " + std::to_string(want) + " eigenvalues in [" + fmt(lower) + ", " +
-              fmt(sigma) + "), all found");
+      const Index before = countFound(lower, kInf);
+      const Index need = range ? (Sb - Sa) - countFound(lower, upper) : count - before;
+      if (need > 0)
+        run(static_cast<int>(std::min<Index>(need, range ? opt.batchSize : opt.maxNevPerRun)),
+            detail::WantedSide::Above, previous - margin(previous), kInf);
+      if (range) { // the counts at both ends check the range as soon as it is full
+        const Index have = countFound(lower, upper);
+        if (have == Sb - Sa) {
+          log("Sturm: " + std::to_string(Sb - Sa) + " eigenvalues in [" + fmt(lower) + ", " +
+              fmt(upper) + "), all found");
+          return SolveStatus::Success;
         }
       }
-      if (verified >= upper) return SolveStatus::Success;
-      if (next == kInf) {
-        // The nev Ritz values nearest σ cover (σ − r, σ + r), r = max |λ_i − σ|. The next
-        // window (radius r', about r for a two-sided window, r/2 after a one-sided one)
-        // must reach down into it: σ' = σ + r + r'/2.
-        if (w.converged == 0) return SolveStatus::NotConverged;
-        const double r = std::max(w.top - sigma, sigma - w.bottom);
-        const double rNext = w.bottom >= sigma ? 0.5 * r : r;
-        next = sigma + r >= upper ? upper : std::min(upper, sigma + r + 0.5 * rNext);
+      const Index all = countFound(lower, kInf);
+      if (all == 0 || (need > 0 && all == before)) return SolveStatus::NotConverged;
+      // The last count just above the count-th mode (or at the top of a range); a slice
+      // boundary in a gap of the modes found above the verified point, so that the next factor
+      // is not on an eigenvalue.
+      double tau = range || all < count ? kInf : aboveTop(lambdaOfRank(count));
+      if (tau == kInf) {
+        std::vector<double> above;
+        for (const Pair& p : found)
+          if (p.lambda >= verified) above.push_back(p.lambda);
+        std::sort(above.begin(), above.end());
+        tau = gapShift(above);
+        if (range && !(tau < upper)) tau = upper;
       }
-      if (++shifts > opt.maxShifts) return SolveStatus::MissingModes;
-      const FactorStatus fs = factor(next, FactorKind::LDLt);
-      if (fs != FactorStatus::Success) {
-        res.message = "factorisation at sigma = " + fmt(next) + ": " + toString(fs);
-        return SolveStatus::FactorizationFailed;
-      }
-      if (next == upper) upper = op.shift(); // the count is taken where the factor is
-      sigma = op.shift();
-      Ssigma = op.negativeCount();
-      reruns = 0;
-      nev = opt.batchSize;
-      if (sigma >= upper && countFound(lower, sigma) == Ssigma - Sa) {
-        log("Sturm: " + std::to_string(Ssigma - Sa) + " eigenvalues in [" + fmt(lower) + ", " +
-            fmt(sigma) + "), all found");
+      if (!countAt(tau, shifts, st)) return st;
+      const double t = op.shift();
+      st = verifySlice(lower, t, op.negativeCount() - Sa, detail::WantedSide::Below);
+      if (st != SolveStatus::Success || (range && t >= upper)) return st;
+      previous = verified;
+      verified = t;
+      if (!range && countFound(lower, t) >= count) {
+        upper = t;
         return SolveStatus::Success;
       }
     }
@@ -349,21 +432,58 @@ struct SolveSession {
     res.frequenciesHz.resize(k);
     res.shapes.resize(n, k);
     res.backwardErrors.resize(k);
+    for (Index c = 0; c < k; ++c) { // the shapes are held once: each vector moves in
+      Pair& p = found[static_cast<std::size_t>(c)];
+      res.eigenvalues(c) = p.lambda;
+      res.shapes.col(c) = p.phi;
+      p.phi = Eigen::VectorXd();
+    }
+    found.clear();
+    orthogonalizeUpward(res.shapes);
     Eigen::VectorXd kx(n), mx(n);
     for (Index c = 0; c < k; ++c) {
-      Pair& p = found[c];
+      auto phi = res.shapes.col(c);
+      const double lambda = res.eigenvalues(c);
       Index imax = 0;
-      p.phi.cwiseAbs().maxCoeff(&imax);
-      if (p.phi(imax) < 0.0) p.phi = -p.phi; // sign: largest component positive
-      kx.noalias() = s.K_ * p.phi;
-      mx.noalias() = s.M_ * p.phi;
-      res.eigenvalues(c) = p.lambda;
+      phi.cwiseAbs().maxCoeff(&imax);
+      if (phi(imax) < 0.0) phi = -phi; // sign: largest component positive
+      kx.noalias() = s.K_ * phi;
+      mx.noalias() = s.M_ * phi;
       res.frequenciesHz(c) =
-          std::copysign(std::sqrt(std::abs(p.lambda)), p.lambda) / (2.0 * std::numbers::pi);
-      res.shapes.col(c) = p.phi;
-      const double r = (kx - p.lambda * mx).norm(); // 0 / 0 when K = 0 and λ = 0: exact
+          std::copysign(std::sqrt(std::abs(lambda)), lambda) / (2.0 * std::numbers::pi);
+      const double r = (kx - lambda * mx).norm(); // 0 / 0 when K = 0 and λ = 0: exact
       res.backwardErrors(c) =
-          r > 0 ? r / ((s.normK_ + std::abs(p.lambda) * s.normM_) * p.phi.norm()) : 0.0;
+          r > 0 ? r / ((s.normK_ + std::abs(lambda) * s.normM_) * phi.norm()) : 0.0;
+    }
+  }
+
+  /// Modes found about different shifts are M-orthogonal only as far as each is accurate.
+  /// Gram–Schmidt in ascending ω², in blocks, twice: each mode loses what it holds of the
+  /// lower ones, which changes its K-residual by no more than that amount relative to ‖Kφ‖
+  /// (a lower mode has less stiffness), and leaves the lowest modes as they are.
+  void orthogonalizeUpward(Eigen::MatrixXd& Phi) const {
+    const Index k = Phi.cols();
+    constexpr Index band = 32;
+    Eigen::MatrixXd MB, P;
+    Eigen::VectorXd mx(n);
+    for (Index c = 0; c < k; c += band) {
+      const Index w = std::min(band, k - c);
+      auto B = Phi.middleCols(c, w);
+      for (int pass = 0; pass < 2; ++pass) {
+        MB.noalias() = s.M_ * B;
+        if (c > 0) {
+          P.noalias() = Phi.leftCols(c).transpose() * MB;
+          B.noalias() -= Phi.leftCols(c) * P;
+        }
+        for (Index j = 0; j < w; ++j) { // within the band: modified Gram–Schmidt
+          for (Index q = 0; q < j; ++q) {
+            mx.noalias() = s.M_ * B.col(q);
+            B.col(j) -= mx.dot(B.col(j)) * B.col(q);
+          }
+          mx.noalias() = s.M_ * B.col(j);
+          B.col(j) /= std::sqrt(B.col(j).dot(mx));
+        }
+      }
     }
   }
 
@@ -421,17 +541,6 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
   if (options_.shift) sigma0 = *options_.shift;
   ss.lambdaRef = std::max(std::abs(sigma0), 1e-300);
 
-  const bool bandAbove = request.kind == Kind::Band && request.lowerHz > 0.0;
-  const double start = bandAbove ? omegaSquared(request.lowerHz) : sigma0;
-  if (bandAbove) ss.lambdaRef = std::max(ss.lambdaRef, start);
-  FactorStatus fs = ss.factor(start, bandAbove ? FactorKind::LDLt : FactorKind::Auto);
-  // Lowest / below-f requests need every eigenvalue above −∞: step σ₀ down while the Sturm
-  // count at σ₀ is not zero (a positive user shift, or negative eigenvalues of a buckled K).
-  for (int down = 0;
-       !bandAbove && fs == FactorStatus::Success && op_.negativeCount() > 0 && down < 6; ++down) {
-    sigma0 = std::min(sigma0, 0.0) * 10.0 - typical;
-    fs = ss.factor(sigma0, FactorKind::Auto); // LLᵀ if now below the spectrum, else LDLᵀ
-  }
   auto done = [&](SolveStatus st) {
     res.status = st;
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -441,56 +550,68 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
            fmt(res.sturmUpper) + "): " + res.message);
     return res;
   };
-  if (fs != FactorStatus::Success) {
-    res.message = "factorisation at sigma = " + fmt(start) + ": " + toString(fs);
+  auto failed = [&](double sigma, FactorStatus fs) {
+    res.message = "factorisation at sigma = " + fmt(sigma) + ": " + toString(fs);
     return done(SolveStatus::FactorizationFailed);
-  }
-  if (!bandAbove && op_.negativeCount() > 0) {
-    res.message = std::to_string(op_.negativeCount()) +
-                  " eigenvalue(s) below omega^2 = " + fmt(op_.shift()) +
-                  ": K is not positive semi-definite";
-    return done(SolveStatus::IndefiniteStiffness);
-  }
-  const Index Sa = op_.negativeCount();
-  ss.lower = op_.shift();
-  res.sturmLower = ss.lower;
-  if (request.kind == Kind::BelowFrequency) ss.upper = omegaSquared(request.upperHz);
-  if (request.kind == Kind::Band) ss.upper = omegaSquared(request.upperHz);
+  };
 
-  SolveStatus st = ss.sweep(Sa, request.kind == Kind::Lowest ? request.count : 0);
-  if (st == SolveStatus::Success && request.kind == Kind::Lowest) {
-    // Return the lowest `count` modes plus any that complete a repeated last eigenvalue; if
-    // that trims the verified set, recount at the new top.
-    std::sort(ss.found.begin(), ss.found.end(),
-              [](const Pair& a, const Pair& b) { return a.lambda < b.lambda; });
-    const double top = ss.aboveTop(ss.found[request.count - 1].lambda);
-    const auto keep = static_cast<std::size_t>(ss.countFound(ss.lower, top));
-    if (keep < ss.found.size() || op_.shift() != ss.upper) {
-      ss.found.resize(keep);
-      if (ss.factor(top, FactorKind::LDLt) != FactorStatus::Success) {
-        res.message = "factorisation at the top check failed";
-        st = SolveStatus::FactorizationFailed;
-      }
-      ss.upper = op_.shift();
+  // A range is counted at its top first; the sweep then starts from its bottom.
+  Index Sb = 0;
+  if (request.kind != Kind::Lowest) {
+    const double b = omegaSquared(request.upperHz);
+    if (const FactorStatus fs = ss.factor(b, FactorKind::LDLt); fs != FactorStatus::Success)
+      return failed(b, fs);
+    ss.upper = op_.shift();
+    Sb = op_.negativeCount();
+  }
+  Index Sa = 0;
+  if (request.kind == Kind::Band && request.lowerHz > 0.0) {
+    const double a = omegaSquared(request.lowerHz);
+    ss.lambdaRef = std::max(ss.lambdaRef, a);
+    if (const FactorStatus fs = ss.factor(a, FactorKind::LDLt); fs != FactorStatus::Success)
+      return failed(a, fs);
+    Sa = op_.negativeCount();
+  } else {
+    // Every eigenvalue above −∞ is wanted: step σ₀ down while its Sturm count is not zero (a
+    // positive user shift, or negative eigenvalues of a buckled K).
+    FactorStatus fs = ss.factor(sigma0, FactorKind::Auto);
+    for (int down = 0; fs == FactorStatus::Success && op_.negativeCount() > 0 && down < 6; ++down) {
+      sigma0 = std::min(sigma0, 0.0) * 10.0 - typical;
+      fs = ss.factor(sigma0, FactorKind::Auto); // LLᵀ if now below the spectrum, else LDLᵀ
+    }
+    if (fs != FactorStatus::Success) return failed(sigma0, fs);
+    if (op_.negativeCount() > 0) {
+      res.message = std::to_string(op_.negativeCount()) +
+                    " eigenvalue(s) below omega^2 = " + fmt(op_.shift()) +
+                    ": K is not positive semi-definite";
+      return done(SolveStatus::IndefiniteStiffness);
     }
   }
-  if (st == SolveStatus::MissingModes && ss.anyNotConverged) st = SolveStatus::NotConverged;
-  const Index Stop = op_.status() == FactorStatus::Success ? op_.negativeCount() : -1;
+  ss.lower = op_.shift();
+  SolveStatus st = ss.sweepUp(Sa, request.kind == Kind::Lowest ? request.count : 0, Sb);
+  res.sturmLower = ss.lower;
   res.sturmUpper = ss.upper;
-  if (st == SolveStatus::Success || st == SolveStatus::SturmMismatch ||
-      st == SolveStatus::MissingModes || st == SolveStatus::NotConverged) {
-    // Found modes are kept (and returned) whatever the outcome; the count tells what is missing.
-    std::erase_if(ss.found, [&](const Pair& p) { return p.lambda >= ss.upper; });
-    if (Stop >= 0 && op_.shift() == ss.upper) res.sturmCount = Stop - Sa;
-    if (st == SolveStatus::Success && res.sturmCount != static_cast<Index>(ss.found.size()))
-      st = SolveStatus::MissingModes;
+  if (st == SolveStatus::MissingModes && ss.anyNotConverged) st = SolveStatus::NotConverged;
+  // Found modes are kept (and returned) whatever the outcome; the count tells what is missing.
+  std::erase_if(ss.found, [&](const Pair& p) { return p.lambda >= ss.upper; });
+  if (st == SolveStatus::Success) {
+    res.sturmCount = static_cast<Index>(ss.found.size());
+    if (request.kind == Kind::Lowest) {
+      // The lowest `count` modes plus any that complete a repeated last eigenvalue. Every
+      // eigenvalue below `upper` is found, so the count below the new top is the modes kept.
+      std::sort(ss.found.begin(), ss.found.end(),
+                [](const Pair& a, const Pair& b) { return a.lambda < b.lambda; });
+      const double top = std::min(ss.upper, ss.aboveTop(ss.found[request.count - 1].lambda));
+      ss.found.resize(static_cast<std::size_t>(ss.countFound(ss.lower, top)));
+      res.sturmCount = static_cast<Index>(ss.found.size());
+      res.sturmUpper = top;
+    }
   }
   ss.finish();
   if (st == SolveStatus::Success)
     res.message = std::to_string(res.size()) + " modes, Sturm count verified";
-  else if (res.message.empty() && res.sturmCount >= 0)
-    res.message =
-        std::to_string(res.size()) + " modes found, Sturm count " + std::to_string(res.sturmCount);
+  else if (res.message.empty())
+    res.message = std::to_string(res.size()) + " modes found; " + toString(st);
   return done(st);
 }
 

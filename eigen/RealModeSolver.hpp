@@ -1,5 +1,7 @@
-// Real modes K φ = ω² M φ of a sparse symmetric model by shift-invert Lanczos (ARPACK
-// dsaupd/dseupd, mode 3) on CHOLMOD factors of K − σM, with Sturm-sequence verification.
+// Real modes K φ = ω² M φ of a sparse symmetric model by block shift-invert Krylov–Schur
+// (eigen/detail/BlockKrylovSchur) on factors of K − σM (CHOLMOD LLᵀ below the spectrum, MUMPS
+// LDLᵀ inside it), with Sturm-sequence verification: spectrum slices, each checked by the
+// inertia of the factor at its top, which then also serves the next run.
 //
 // Transformed problem: for a shift σ, ν = 1/(ω² − σ) are the eigenvalues of
 // OP = (K − σM)⁻¹ M, self-adjoint in the M inner product; the eigenvalues nearest σ become the
@@ -37,11 +39,11 @@ struct ModeRequest {
 
 enum class SolveStatus {
   Success,
-  NotConverged,        ///< Lanczos hit its iteration limit and modes are missing
+  NotConverged,        ///< Krylov–Schur hit its restart limit and modes are missing
   FactorizationFailed, ///< K − σM could not be factorised (NaN, out of memory, ...)
   MissingModes,        ///< Sturm count exceeds the modes found
   SturmMismatch,       ///< more modes found than the Sturm count allows
-  ArpackError,         ///< ARPACK reported an error (info < 0)
+  ArpackError,         ///< ARPACK reported an error (info < 0; the gyroscopic solver)
   IndefiniteStiffness, ///< eigenvalues far below zero: K is not positive semi-definite
 };
 
@@ -53,21 +55,23 @@ struct RealModeOptions {
   /// Initial shift σ₀ in (rad/s)². Default: automatic, negative (−c·typical ω²), so that rigid
   /// (zero) modes are found and K − σ₀M is positive definite.
   std::optional<double> shift;
-  int batchSize = 24;     ///< eigenpairs per Lanczos run for frequency-range requests
-  int maxNevPerRun = 120; ///< cap on eigenpairs per run
-  /// Lanczos basis size per run as a multiple of nev: ncv = max(⌈factor·nev⌉ + 1, nev + 20),
-  /// memory n·ncv doubles.
-  double lanczosBasisFactor = 2.0;
-  int maxIterations = 300; ///< ARPACK implicit restarts per run
-  /// ARPACK convergence test on the Ritz estimates, ‖OP x − ν x‖ ≤ tol·|ν| (0: machine ε).
-  /// 1e-14 costs 40 % fewer solves than ε on 1e4–1e5-DOF lattices and gives the same final
-  /// backward errors (≈1e-16): every Ritz vector then gets one more OP application and a
+  /// Eigenpairs per block Krylov–Schur run (one spectrum slice) for frequency-range requests.
+  int batchSize = 150;
+  int maxNevPerRun = 150; ///< cap on eigenpairs per run (a slice) for lowest-N requests
+  /// Vectors per block: each pass over the factor of K − σM solves this many at once.
+  int blockSize = 8;
+  /// Krylov basis per run as a multiple of nev (at least nev + 2 blocks), memory n·basis
+  /// doubles.
+  double lanczosBasisFactor = 3.0;
+  int maxIterations = 300; ///< Krylov–Schur restarts per run
+  /// Krylov–Schur convergence test on the Ritz residuals, ‖OP x − ν x‖_M ≤ tol·|ν| (0:
+  /// machine ε). Every converged Ritz vector then gets one more OP application and a
   /// Rayleigh–Ritz projection, which is what sets the final accuracy (eigen/README.md).
   double tolerance = 1e-14;
   int maxShifts = 200;            ///< factorisations per solve
   double sturmMargin = 1e-6;      ///< the top Sturm check is at ω²_top (1 + margin)
   double clusterTolerance = 1e-6; ///< relative ω² spread re-orthonormalised as one cluster
-  std::uint64_t seed = 20240517;  ///< Lanczos start vectors (deterministic)
+  std::uint64_t seed = 20240517;  ///< Krylov start blocks (deterministic)
   ProgressCallback progress;      ///< factorisation, iteration and convergence messages
   ShiftInvertOptions factor;
 };
@@ -85,7 +89,7 @@ struct RealModeResult {
   double sturmUpper = 0.0;      ///< ω² shift of the upper count
   int factorizations = 0;
   int lanczosRuns = 0;
-  int iterations = 0;           ///< ARPACK restarts, all runs
+  int iterations = 0;           ///< Krylov–Schur restarts, all runs
   int operatorApplications = 0; ///< solves with K − σM, all runs
   double seconds = 0.0;
 
