@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -169,11 +168,6 @@ struct SolveSession {
     return v;
   }
 
-  struct Window {
-    int converged = 0;
-    double bottom = kInf, top = -kInf; ///< span of the converged, refined eigenvalues
-  };
-
   /// Found modes in [a, b]: the locked set of a run, so that it finds new ones.
   std::vector<const Pair*> lockedIn(double a, double b) const {
     std::vector<const Pair*> near;
@@ -185,7 +179,7 @@ struct SolveSession {
   /// One block Krylov–Schur run about the current shift for the nev eigenvalues nearest it on
   /// `side`, M-orthogonal to the found modes in [lockFrom, lockTo]; refine and merge the
   /// converged pairs in [lower, upper).
-  Window run(int nev, detail::WantedSide side, double lockFrom, double lockTo) {
+  void run(int nev, detail::WantedSide side, double lockFrom, double lockTo) {
     const double sigma = op.shift();
     // range(OP) has dimension rank(M) ≤ (DOFs with mass): a basis cannot be longer.
     const Index dim = std::min<Index>(n, s.finiteModes_);
@@ -193,8 +187,7 @@ struct SolveSession {
     Eigen::MatrixXd L(n, static_cast<Index>(locked.size()));
     for (std::size_t j = 0; j < locked.size(); ++j) L.col(static_cast<Index>(j)) = locked[j]->phi;
     const Index space = dim - L.cols();
-    Window w;
-    if (space < 1 || nev < 1) return w;
+    if (space < 1 || nev < 1) return;
     Eigen::MatrixXd Y;
     Eigen::VectorXd lambdaY;
     if (dim < 2) {
@@ -231,8 +224,7 @@ struct SolveSession {
     ++runIndex;
     ++res.lanczosRuns;
     const Index c = Y.cols();
-    w.converged = static_cast<int>(c);
-    if (c == 0) return w;
+    if (c == 0) return;
     // One more application of OP to every Ritz vector, z ← (K − σM)⁻¹ M y, in one block
     // solve: it annihilates null(M) components (ω² = ∞) and damps the high modes that
     // rounding leaves in y. It also amplifies, by ν_j/ν_i, what y holds of a mode j nearer σ:
@@ -281,13 +273,10 @@ struct SolveSession {
       if (rr.info() == Eigen::Success) G = G * rr.eigenvectors(); // GᵀMG = I
       for (Index k = 0; k < G.cols(); ++k) {
         const double lambda = rr.info() == Eigen::Success ? rr.eigenvalues()(k) : A(k, k);
-        w.bottom = std::min(w.bottom, lambda);
-        w.top = std::max(w.top, lambda);
         if (lambda < lower || lambda >= upper) continue;
         merge(lambda, G.col(k));
       }
     }
-    return w;
   }
 
   /// ω² of the count-th lowest mode found, or ∞.
