@@ -386,6 +386,7 @@ struct SolveSession {
         std::vector<double> above;
         for (const Pair& p : found)
           if (p.lambda >= verified) above.push_back(p.lambda);
+        if (above.empty()) return SolveStatus::NotConverged; // the run found only lower ones
         std::sort(above.begin(), above.end());
         tau = gapShift(above);
         if (range && !(tau < upper)) tau = upper;
