@@ -69,7 +69,7 @@ for n in "${sizes[@]}"; do
   fi
   grep -h "f1=" "$work/scipy_$n.out" | sed 's/^/    scipy: /' || true
   awk 'NR > 4 && NR <= 5' "$work/flexdyn_$n.out" | sed 's/^/    flexdyn first mode: /'
-  grep -E "factor K|Lanczos at" "$work/flexdyn_$n.err" | sed 's/^flexdyn modes: /    flexdyn: /'
+  grep -E "factor K|Krylov-Schur at" "$work/flexdyn_$n.err" | sed 's/^flexdyn modes: /    flexdyn: /'
 done
 echo "ratios: total = scipy/flexdyn wall time, eigen = scipy/flexdyn eigensolve time," \
   "mem = flexdyn/scipy peak RSS; load = /proc/loadavg before flexdyn ; before SciPy"
