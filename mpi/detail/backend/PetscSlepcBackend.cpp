@@ -133,18 +133,7 @@ public:
       FLEXDYN_PETSC(EPSSetTarget(eps, target));
       FLEXDYN_PETSC(EPSSetWhichEigenpairs(eps, EPS_TARGET_MAGNITUDE));
       FLEXDYN_PETSC(EPSSetDimensions(eps, count, PETSC_DEFAULT, PETSC_DEFAULT));
-      ST st = nullptr;
-      KSP ksp = nullptr;
-      PC pc = nullptr;
-      FLEXDYN_PETSC(EPSGetST(eps, &st));
-      FLEXDYN_PETSC(STSetType(st, STSINVERT));
-      FLEXDYN_PETSC(STSetMatStructure(st, SAME_NONZERO_PATTERN));
-      FLEXDYN_PETSC(STGetKSP(st, &ksp));
-      FLEXDYN_PETSC(KSPSetType(ksp, KSPPREONLY));
-      FLEXDYN_PETSC(KSPGetPC(ksp, &pc));
-      FLEXDYN_PETSC(PCSetType(pc, PCCHOLESKY));
-      FLEXDYN_PETSC(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-      return ksp;
+      return shiftInvert(eps, false);
     });
   }
 
@@ -154,23 +143,37 @@ public:
       FLEXDYN_PETSC(EPSSetWhichEigenpairs(eps, EPS_ALL));
       if (c.partitions > 1)
         FLEXDYN_PETSC(EPSKrylovSchurSetPartitions(eps, static_cast<PetscInt>(c.partitions)));
-      ST st = nullptr;
-      KSP ksp = nullptr;
-      PC pc = nullptr;
-      FLEXDYN_PETSC(EPSGetST(eps, &st));
-      FLEXDYN_PETSC(STSetType(st, STSINVERT));
-      FLEXDYN_PETSC(STSetMatStructure(st, SAME_NONZERO_PATTERN));
-      FLEXDYN_PETSC(EPSKrylovSchurGetKSP(eps, &ksp));
-      FLEXDYN_PETSC(KSPSetType(ksp, KSPPREONLY));
-      FLEXDYN_PETSC(KSPGetPC(ksp, &pc));
-      useMumpsLdlt(pc); // the slicing counts with the inertia of every shift's factor
-      return ksp;
+      return shiftInvert(eps, true);
     });
   }
 
   ~PetscSlepcBackend() override = default; // finalize() releases the PETSc objects
 
 private:
+  /// Shift-and-invert with a direct MUMPS solve, and its KSP: the ST's, or Krylov–Schur's own
+  /// when slicing, which counts with the inertia of every shift's factor (LDLᵀ).
+  KSP shiftInvert(EPS eps, bool slicing) {
+    ST st = nullptr;
+    KSP ksp = nullptr;
+    PC pc = nullptr;
+    FLEXDYN_PETSC(EPSGetST(eps, &st));
+    FLEXDYN_PETSC(STSetType(st, STSINVERT));
+    FLEXDYN_PETSC(STSetMatStructure(st, SAME_NONZERO_PATTERN));
+    if (slicing)
+      FLEXDYN_PETSC(EPSKrylovSchurGetKSP(eps, &ksp));
+    else
+      FLEXDYN_PETSC(STGetKSP(st, &ksp));
+    FLEXDYN_PETSC(KSPSetType(ksp, KSPPREONLY));
+    FLEXDYN_PETSC(KSPGetPC(ksp, &pc));
+    if (slicing) {
+      useMumpsLdlt(pc);
+    } else {
+      FLEXDYN_PETSC(PCSetType(pc, PCCHOLESKY));
+      FLEXDYN_PETSC(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+    }
+    return ksp;
+  }
+
   /// One Krylov–Schur solve; `configure` sets the request and the ST and returns its KSP.
   template <class Configure> EigenpairBatch run(const KrylovSchurControls& c, Configure configure) {
     EPS eps = nullptr;
