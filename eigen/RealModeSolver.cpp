@@ -43,10 +43,6 @@ using Index = Eigen::Index;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kRayleighRitzGroup = 24; // vectors per refining Rayleigh–Ritz problem
 
-double omegaSquared(double hz) {
-  return std::pow(2.0 * std::numbers::pi * hz, 2);
-}
-
 std::string fmt(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -77,13 +73,9 @@ RealModeSolver::RealModeSolver(const SparseMatrix& K, const SparseMatrix& M,
         "RealModeSolver: K and M must be symmetric with both triangles stored");
   normK_ = oneNorm(K_);
   normM_ = oneNorm(M_);
-  diagonalQuotient_ = kInf;
-  for (Index j = 0; j < K_.rows(); ++j) {
-    const double m = M_.coeff(j, j), k = K_.coeff(j, j);
-    if (m > 0.0 && k > 0.0) diagonalQuotient_ = std::min(diagonalQuotient_, k / m);
-    if (m > 0.0) ++finiteModes_;
-  }
-  if (!std::isfinite(diagonalQuotient_)) diagonalQuotient_ = 1.0;
+  lowestScale_ = lowestModeScale(K_, M_);
+  for (Index j = 0; j < M_.rows(); ++j)
+    if (M_.coeff(j, j) > 0.0) ++finiteModes_;
   // A small model may carry mass of lower rank than its DOFs with mass (a CONM2 offset without
   // inertia): the Lanczos basis, in range(M), cannot be longer than rank(M).
   if (K_.rows() <= kDenseRankSize && finiteModes_ > 0) {
@@ -525,10 +517,8 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
 
   RealModeResult res;
   SolveSession ss(*this, res);
-  const double typical = 1e-8 * diagonalQuotient_; // heuristic ω² scale of the lowest modes
-  double sigma0 = -typical;
-  if (request.kind != Kind::Lowest) sigma0 = -std::min(typical, omegaSquared(request.upperHz));
-  if (options_.shift) sigma0 = *options_.shift;
+  const double typical = lowestScale_;
+  double sigma0 = firstShift(typical, request, options_.shift);
   ss.lambdaRef = std::max(std::abs(sigma0), 1e-300);
 
   auto done = [&](SolveStatus st) {
@@ -603,6 +593,25 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
   else if (res.message.empty())
     res.message = std::to_string(res.size()) + " modes found; " + toString(st);
   return done(st);
+}
+
+double omegaSquared(double hz) {
+  return std::pow(2.0 * std::numbers::pi * hz, 2);
+}
+
+double lowestModeScale(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M) {
+  double quotient = kInf;
+  for (Index j = 0; j < K.rows(); ++j) {
+    const double m = M.coeff(j, j), k = K.coeff(j, j);
+    if (m > 0.0 && k > 0.0) quotient = std::min(quotient, k / m);
+  }
+  return 1e-8 * (std::isfinite(quotient) ? quotient : 1.0);
+}
+
+double firstShift(double scale, const ModeRequest& request, std::optional<double> userShift) {
+  if (userShift) return *userShift;
+  if (request.kind == ModeRequest::Kind::Lowest) return -scale;
+  return -std::min(scale, omegaSquared(request.upperHz));
 }
 
 Eigen::Index countZeroModes(const Eigen::VectorXd& frequenciesHz, double relativeTolerance) {

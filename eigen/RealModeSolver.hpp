@@ -129,11 +129,22 @@ private:
   RealModeOptions options_;
   ShiftInvertOperator op_;
   double normK_ = 0.0, normM_ = 0.0; ///< ‖·‖₁ for backward errors
-  double diagonalQuotient_ = 1.0;    ///< min K_ii / M_ii over M_ii > 0
+  double lowestScale_ = 1.0;         ///< lowestModeScale(K, M)
   Eigen::Index finiteModes_ = 0;     ///< bounds rank(M): see finiteModes()
 
   friend struct SolveSession;
 };
+
+/// ω² = (2π f)² of a frequency f [Hz].
+double omegaSquared(double hz);
+
+/// A heuristic ω² scale of the lowest modes, 10⁻⁸ min K_ii / M_ii over M_ii > 0, K_ii > 0
+/// (10⁻⁸ if there is none): how far below zero a first shift goes.
+double lowestModeScale(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M);
+
+/// The first shift of a request: the user's, else −scale, and for a frequency range at most
+/// −ω²(f_max) below zero.
+double firstShift(double scale, const ModeRequest& request, std::optional<double> userShift);
 
 /// Number of zero (rigid-body) modes among ascending frequencies: the modes before the last
 /// jump |f_{j}| > |f_{j−1}| / relativeTolerance, i.e. |f| below relativeTolerance times the

@@ -22,10 +22,6 @@ namespace {
 using Index = Eigen::Index;
 using Kind = eig::ModeRequest::Kind;
 
-double omegaSquared(double hz) {
-  return std::pow(2.0 * std::numbers::pi * hz, 2);
-}
-
 std::string fmt(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -78,13 +74,9 @@ SlepcModeSolver::SlepcModeSolver(MpiSession& session, const SparseMatrix& K, con
     throw eig::EigenArgumentError("SlepcModeSolver: K and M patterns could not be merged");
   normK_ = eig::oneNorm(K_);
   normM_ = eig::oneNorm(M_);
-  diagonalQuotient_ = std::numeric_limits<double>::infinity();
-  for (Index j = 0; j < n; ++j) {
-    const double m = M_.coeff(j, j), k = K_.coeff(j, j);
-    if (m > 0.0 && k > 0.0) diagonalQuotient_ = std::min(diagonalQuotient_, k / m);
-    if (m > 0.0) ++finiteModes_;
-  }
-  if (!std::isfinite(diagonalQuotient_)) diagonalQuotient_ = 1.0;
+  lowestScale_ = eig::lowestModeScale(K_, M_);
+  for (Index j = 0; j < n; ++j)
+    if (M_.coeff(j, j) > 0.0) ++finiteModes_;
 
   // Symmetric and column-major: column j's entries are row j's, so the arrays are K's CSR.
   std::vector<std::int64_t> rowStart(K_.outerIndexPtr(), K_.outerIndexPtr() + n + 1),
@@ -145,12 +137,10 @@ eig::RealModeResult SlepcModeSolver::solve(const eig::ModeRequest& request) {
   };
 
   // σ₀ as RealModeSolver chooses it: below the spectrum, near the lowest modes' scale.
-  const double typical = 1e-8 * diagonalQuotient_;
-  double sigma0 = -typical;
-  if (request.kind != Kind::Lowest) sigma0 = -std::min(typical, omegaSquared(request.upperHz));
-  if (options_.shift) sigma0 = *options_.shift;
+  const double typical = lowestScale_;
+  double sigma0 = eig::firstShift(typical, request, options_.shift);
   const bool bandAbove = request.kind == Kind::Band && request.lowerHz > 0.0;
-  double lower = bandAbove ? omegaSquared(request.lowerHz) : sigma0;
+  double lower = bandAbove ? eig::omegaSquared(request.lowerHz) : sigma0;
   Index below = countBelow(lower);
   for (int down = 0; !bandAbove && below > 0 && down < 6; ++down) {
     sigma0 = std::min(sigma0, 0.0) * 10.0 - typical;
@@ -208,7 +198,7 @@ eig::RealModeResult SlepcModeSolver::solve(const eig::ModeRequest& request) {
       pairs = pairsOf(s, n);
     }
   } else {
-    upper = omegaSquared(request.upperHz);
+    upper = eig::omegaSquared(request.upperHz);
     const detail::EigenpairBatch s = slice(lower, upper, belowUpper);
     converged = s.converged;
     pairs = pairsOf(s, n);

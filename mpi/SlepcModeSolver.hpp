@@ -52,7 +52,7 @@ private:
   eig::RealModeOptions options_;
   SlepcModeOptions slepc_;
   double normK_ = 0.0, normM_ = 0.0;
-  double diagonalQuotient_ = 1.0; ///< min K_ii / M_ii over M_ii > 0
+  double lowestScale_ = 1.0; ///< eig::lowestModeScale(K, M)
   Eigen::Index finiteModes_ = 0;
 };
 
