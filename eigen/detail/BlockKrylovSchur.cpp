@@ -34,7 +34,7 @@ public:
     C_.resize(b_, 0);
     MatrixXd coeff;
     orthogonalize(0, coeff);
-    normalizeBlock(0, run);
+    normalizeBlock(0);
   }
 
   /// V ← [V Q], Q ← next block: one block solve.
@@ -47,7 +47,7 @@ public:
     orthogonalize(kb, coeff);
     MatrixXd D = coeff.bottomRows(b_);
     D = 0.5 * (D + D.transpose()).eval();
-    const MatrixXd R = normalizeBlock(kb, run);
+    const MatrixXd R = normalizeBlock(kb);
     MatrixXd H(kb, kb);
     H.topLeftCorner(k, k) = H_;
     H.topRightCorner(k, b_) = C_.transpose();
@@ -126,7 +126,7 @@ private:
   /// M-orthonormalise the block at column `at` (already M-orthogonal to everything before it)
   /// by modified Gram–Schmidt with reorthogonalisation: W = Q R. A column that is numerically
   /// dependent is replaced by a random direction orthogonal to all others (its row of R is 0).
-  MatrixXd normalizeBlock(Index at, BlockKrylovRun& run) {
+  MatrixXd normalizeBlock(Index at) {
     MatrixXd R = MatrixXd::Zero(b_, b_);
     VectorXd Mw(n_);
     double scale = 0.0;
@@ -152,7 +152,6 @@ private:
         continue;
       }
       // Rank lost: a random direction, M-orthogonal to locked, V and the block so far.
-      ++run.refills;
       for (int attempt = 0; attempt < 3; ++attempt) {
         w = randomBlock(1);
         for (int pass = 0; pass < 2; ++pass) {
@@ -218,7 +217,6 @@ BlockKrylovRun wholeSpaceRun(const ShiftInvertOperator& op, const SparseMatrix& 
   const Index c = std::min<Index>(o.nev, static_cast<Index>(order.size()));
   MatrixXd S(space, c);
   run.eigenvalues.resize(c);
-  run.residuals = VectorXd::Zero(c);
   Index kept = 0;
   for (Index j = 0; j < c; ++j) {
     const Index i = order[static_cast<std::size_t>(j)];
@@ -228,7 +226,6 @@ BlockKrylovRun wholeSpaceRun(const ShiftInvertOperator& op, const SparseMatrix& 
   }
   S.conservativeResize(space, kept);
   run.eigenvalues.conservativeResize(kept);
-  run.residuals.conservativeResize(kept);
   run.vectors = kry.ritzVectors(S);
   run.converged = static_cast<int>(kept);
   run.complete = kept == std::min<Index>(o.nev, space);
@@ -294,12 +291,10 @@ BlockKrylovRun runBlockKrylovSchur(const ShiftInvertOperator& op,
   const Index c = static_cast<Index>(take.size());
   MatrixXd St(S.rows(), c);
   run.eigenvalues.resize(c);
-  run.residuals.resize(c);
   for (Index j = 0; j < c; ++j) {
     const Index i = take[static_cast<std::size_t>(j)];
     St.col(j) = S.col(i);
     run.eigenvalues(j) = op.shift() + 1.0 / theta(i);
-    run.residuals(j) = resid(i) / std::abs(theta(i));
   }
   run.vectors = kry.ritzVectors(St);
   run.converged = static_cast<int>(c);

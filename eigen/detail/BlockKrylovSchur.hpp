@@ -44,13 +44,11 @@ struct BlockKrylovOptions {
 struct BlockKrylovRun {
   Eigen::VectorXd eigenvalues; ///< λ = σ + 1/θ of the converged wanted pairs, wanted order
   Eigen::MatrixXd vectors;     ///< n × converged, M-orthonormal, M-orthogonal to `locked`
-  Eigen::VectorXd residuals;   ///< ‖OP y − θ y‖_M / |θ| of each
   int converged = 0;
   bool complete = false; ///< all nev wanted pairs converged
   int restarts = 0;
   int operatorApplications = 0; ///< vectors solved with K − σM
   int blockSolves = 0;
-  int refills = 0;      ///< residual directions replaced by random ones (rank loss)
   int basisColumns = 0; ///< largest basis held (memory: n × (basisColumns + b))
 };
 
