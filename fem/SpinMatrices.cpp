@@ -59,7 +59,7 @@ SpinMatrices assembleSpin(const Model& model, const DofMap& dofs, const Spin& sp
   for (const auto& [id, e] : model.membranes) {
     std::vector<Vec3> x;
     for (int gid : e.grids) x.push_back(model.grids.at(gid).position);
-    add(e.grids, detail::checked(e.loc, e.cardName(), id, [&] {
+    add(e.grids, detail::checked(e.loc, e.cardName(), id, [&, &e = e] { // clang 14: no binding
           return membraneSpinTerms(x, membraneSection(model, e.pid).massPerArea, form, spin.omega,
                                    spin.point);
         }));
@@ -72,7 +72,7 @@ SpinMatrices assembleSpin(const Model& model, const DofMap& dofs, const Spin& sp
     throw DeckError(s.loc, s.cardName(), id, "spin terms of a scalar mass are not modelled");
 
   for (const auto& [id, c] : model.masses)
-    add({c.grid}, detail::checked(c.loc, "CONM2", id, [&] {
+    add({c.grid}, detail::checked(c.loc, "CONM2", id, [&, &c = c] { // clang 14: no binding
           const detail::RigidMass r = detail::rigidMassInBasic(model, c);
           return rigidBodySpinTerms(c.mass, model.grids.at(c.grid).position, r.offset, r.inertia,
                                     spin.omega, spin.point);

@@ -64,7 +64,7 @@ PrestressState recoverPrestress(const Model& model, const DofMap& dofs, const Ei
   s.axial = axialForces(model, dofs, u); // checks the size of u
   for (const auto& [id, e] : model.membranes) {
     const Eigen::VectorXd ue = detail::gather(model, dofs, e.grids, u);
-    s.membrane[id] = detail::checked(e.loc, e.cardName(), id, [&] {
+    s.membrane[id] = detail::checked(e.loc, e.cardName(), id, [&, &e = e] { // clang 14: no binding
       return membraneStressResultants(positions(model, e), membraneSection(model, e.pid), ue);
     });
   }
@@ -79,7 +79,7 @@ SparseMatrix geometricStiffness(const Model& model, const DofMap& dofs, const Pr
     if (e == model.membranes.end())
       throw std::invalid_argument("geometric stiffness: element " + std::to_string(id) +
                                   " is not a CTRIA3 or CQUAD4");
-    const Eigen::MatrixXd k = detail::checked(e->second.loc, e->second.cardName(), id, [&] {
+    const Eigen::MatrixXd k = detail::checked(e->second.loc, e->second.cardName(), id, [&, &n = n] {
       return membraneGeometricStiffness(positions(model, e->second), n);
     });
     detail::scatter(model, dofs, e->second.grids, k, t);

@@ -89,7 +89,7 @@ StructuralMatrices assemble(const Model& model) {
 
   for (const auto& [id, b] : model.bushes) {
     const BushProperty& p = model.bushProperties.at(b.pid);
-    ElementMatrices e = detail::checked(b.loc, "CBUSH", id, [&] {
+    ElementMatrices e = detail::checked(b.loc, "CBUSH", id, [&, &b = b] { // clang 14: no binding
       Mat3 axes;
       if (b.cid) {
         axes = detail::axesOf(model, *b.cid, pos(b.ga));
