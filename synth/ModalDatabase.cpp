@@ -44,9 +44,24 @@ Object openHdf5(const fs::path& path) {
   const Where at{path.string(), "/"};
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw DatabaseError(at.file, "", "no such file");
+  if (fs::file_size(path, ec) == 0 && !ec)
+    throw FormatError(at.file, "", "the file is empty, so not a flexdyn modal database");
   if (check(H5Fis_hdf5(at.file.c_str()), at, "cannot inspect the file") == 0)
     throw FormatError(at.file, "", "not an HDF5 file, so not a flexdyn modal database");
-  return openReadOnly(at.file);
+  try {
+    return openReadOnly(at.file);
+  } catch (const DatabaseError& e) {
+    // HDF5 checks the end of file its superblock records against the file's size.
+    const std::string& stack = e.hdf5Stack();
+    const auto p = stack.find("truncated file");
+    if (p == std::string::npos) throw;
+    const std::string detail = stack.substr(p, stack.find(" [", p) - p);
+    throw FormatError(at.file, "/",
+                      "the file is truncated: it ends before the end its HDF5 superblock records "
+                      "(" +
+                          detail + "); copy it again from its source",
+                      stack);
+  }
 }
 
 /// Checks the root's format and schema_version and returns its units.
@@ -57,13 +72,19 @@ Units readRoot(const Object& root) {
   if (format != ModalDatabase::kFormat)
     fail<FormatError>(root.at, "not a flexdyn modal database (format is '" + format +
                                    "', expected '" + ModalDatabase::kFormat + "')");
+  if (!hasAttribute(root, "schema_version"))
+    fail<FormatError>({root.at.file, "/ @schema_version"},
+                      "attribute is missing (a flexdyn modal database has an int64 "
+                      "schema_version)");
   const std::int64_t version = readIntAttribute(root, "schema_version");
   if (version > ModalDatabase::kSchemaVersion)
     fail<FormatError>(root.at, "schema_version " + std::to_string(version) +
                                    " is newer than this flexdyn reads (" +
                                    std::to_string(ModalDatabase::kSchemaVersion) +
                                    "); use a newer flexdyn");
-  if (version < 1) fail<FormatError>(root.at, "invalid schema_version " + std::to_string(version));
+  if (version < 1)
+    fail<FormatError>(root.at, "invalid schema_version " + std::to_string(version) +
+                                   " (versions start at 1)");
   return {readStringAttribute(root, "units_length"), readStringAttribute(root, "units_mass"),
           readStringAttribute(root, "units_time"), readStringAttribute(root, "units_force")};
 }

@@ -46,8 +46,42 @@ Handle makeStringType(const std::string& s, const Where& at) {
   return t;
 }
 
+hsize_t elementCount(const std::vector<hsize_t>& dims) {
+  hsize_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  return count;
+}
+
+/// Chunk dimensions of at most kChunkBytes (trailing dimensions kept whole while they fit).
+std::vector<hsize_t> chunkDims(const std::vector<hsize_t>& dims, std::size_t elementSize) {
+  constexpr hsize_t kChunkBytes = hsize_t{1} << 20;
+  std::vector<hsize_t> chunk = dims;
+  for (std::size_t k = 0; k < chunk.size(); ++k) {
+    hsize_t rest = elementSize; // bytes of one index of dimension k
+    for (std::size_t m = k + 1; m < chunk.size(); ++m) rest *= chunk[m];
+    chunk[k] = std::clamp<hsize_t>(kChunkBytes / rest, 1, dims[k]);
+    if (rest <= kChunkBytes) break; // else keep one index here and shrink the next dimension
+  }
+  return chunk;
+}
+
+/// A dataset creation list with Fletcher32 over chunks, or H5P_DEFAULT's contiguous layout for
+/// a scalar or empty dataset (nothing to protect, and HDF5 cannot chunk it).
+Handle checksummedLayout(const std::vector<hsize_t>& dims, std::size_t elementSize,
+                         const Where& at) {
+  Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), at, "cannot create a dataset creation list"),
+              H5Pclose);
+  if (dims.empty() || elementCount(dims) == 0) return dcpl;
+  const std::vector<hsize_t> chunk = chunkDims(dims, elementSize);
+  check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), at,
+        "cannot set the chunk size");
+  check(H5Pset_fletcher32(dcpl.get()), at, "cannot add the Fletcher32 filter");
+  return dcpl;
+}
+
 void writeArray(const Object& parent, const std::string& name, hid_t fileType, hid_t memType,
-                const void* data, const std::vector<hsize_t>& dims, const std::string& units) {
+                const void* data, const std::vector<hsize_t>& dims, const std::string& units,
+                hid_t dcpl = H5P_DEFAULT) {
   const Where at = childWhere(parent, name);
   Handle space =
       dims.empty()
@@ -56,29 +90,54 @@ void writeArray(const Object& parent, const std::string& name, hid_t fileType, h
                          "cannot create the dataspace"),
                    H5Sclose);
   Object dset{Handle(check(H5Dcreate2(parent.id(), name.c_str(), fileType, space.get(), H5P_DEFAULT,
-                                      H5P_DEFAULT, H5P_DEFAULT),
+                                      dcpl, H5P_DEFAULT),
                            at, "cannot create the dataset"),
                      H5Dclose),
               at};
-  hsize_t count = 1;
-  for (hsize_t d : dims)
-    count *= d;
-  if (count > 0)
+  if (elementCount(dims) > 0)
     check(H5Dwrite(dset.id(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), at,
           "cannot write the dataset");
   if (!units.empty()) writeAttribute(dset, "units", units);
   dset.h.close(at);
 }
 
-template <class T>
-Array<T> readArray(const Object& parent, const std::string& name, H5T_class_t expected,
-                   hid_t memType, const char* typeName) {
+bool hasFletcher32(const Object& dset) {
+  Handle dcpl(check(H5Dget_create_plist(dset.id()), dset.at, "cannot get the creation list"),
+              H5Pclose);
+  const int n = check(H5Pget_nfilters(dcpl.get()), dset.at, "cannot count the filters");
+  for (int i = 0; i < n; ++i) {
+    unsigned flags = 0, config = 0;
+    std::size_t nValues = 0;
+    const H5Z_filter_t id = check(H5Pget_filter2(dcpl.get(), static_cast<unsigned>(i), &flags,
+                                                 &nValues, nullptr, 0, nullptr, &config),
+                                  dset.at, "cannot get a filter");
+    if (id == H5Z_FILTER_FLETCHER32) return true;
+  }
+  return false;
+}
+
+/// H5Dread of the whole dataset; a Fletcher32 failure becomes "checksum mismatch".
+void readWhole(const Object& dset, hid_t memType, void* buf) {
+  if (H5Dread(dset.id(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0) return;
+  const std::string stack = takeErrorStack();
+  if (stack.find("Fletcher32") != std::string::npos)
+    throw FormatError(dset.at.file, dset.at.object,
+                      "checksum mismatch: the file is corrupt (the Fletcher32 checksum of the "
+                      "stored data disagrees with the data)",
+                      stack);
+  throw FormatError(dset.at.file, dset.at.object,
+                    "cannot read the dataset (the file is truncated or corrupt)", stack);
+}
+
+Object openDataset(const Object& parent, const std::string& name) {
   Object dset = openChild(parent, name);
+  if (H5Iget_type(dset.id()) != H5I_DATASET) fail<FormatError>(dset.at, "is not a dataset");
+  return dset;
+}
+
+/// Dimensions and element count of a dataset; the values sized to hold it.
+template <class T> Array<T> shapeOf(const Object& dset) {
   const Where& at = dset.at;
-  if (H5Iget_type(dset.id()) != H5I_DATASET) fail<FormatError>(at, "is not a dataset");
-  Handle type(check(H5Dget_type(dset.id()), at, "cannot get the dataset type"), H5Tclose);
-  if (check(H5Tget_class(type.get()), at, "cannot get the type class") != expected)
-    fail<FormatError>(at, std::string("is not of ") + typeName + " type");
   Handle space(check(H5Dget_space(dset.id()), at, "cannot get the dataspace"), H5Sclose);
   const int rank = check(H5Sget_simple_extent_ndims(space.get()), at, "cannot get the rank");
   Array<T> a;
@@ -87,11 +146,67 @@ Array<T> readArray(const Object& parent, const std::string& name, H5T_class_t ex
   check(H5Sget_simple_extent_dims(space.get(), a.dims.data(), nullptr), at,
         "cannot get the dimensions");
   const auto n = check(H5Sget_simple_extent_npoints(space.get()), at, "cannot count elements");
-  a.values.resize(static_cast<std::size_t>(n));
-  if (n > 0)
-    check(H5Dread(dset.id(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data()), at,
-          "cannot read the dataset");
+  try {
+    a.values.resize(static_cast<std::size_t>(n));
+  } catch (const std::exception&) { // bad_alloc, length_error
+    fail<FormatError>(at, "has " + std::to_string(n) + " elements, too many to read into memory");
+  }
   return a;
+}
+
+template <class T>
+Array<T> readArray(const Object& parent, const std::string& name, H5T_class_t expected,
+                   hid_t memType, const char* typeName) {
+  Object dset = openDataset(parent, name);
+  const Where& at = dset.at;
+  Handle type(check(H5Dget_type(dset.id()), at, "cannot get the dataset type"), H5Tclose);
+  if (check(H5Tget_class(type.get()), at, "cannot get the type class") != expected)
+    fail<FormatError>(at, std::string("is not of ") + typeName + " type");
+  Array<T> a = shapeOf<T>(dset);
+  if (!a.values.empty()) readWhole(dset, memType, a.values.data());
+  return a;
+}
+
+/// Whether `type` converts to float64 (wantFloat) or int64 without loss, else why not.
+std::string losslessProblem(hid_t type, bool wantFloat, const Where& at) {
+  const H5T_class_t cls = check(H5Tget_class(type), at, "cannot get the type class");
+  const std::size_t size = H5Tget_size(type);
+  if (size == 0) fail(at, "cannot get the type size");
+  if (wantFloat) {
+    if (cls != H5T_FLOAT) return "";
+    return size <= 8 ? "ok" : "wider than float64, so it cannot be read without loss";
+  }
+  if (cls != H5T_INTEGER) return "";
+  const H5T_sign_t sign = H5Tget_sign(type);
+  if (sign == H5T_SGN_ERROR) fail(at, "cannot get the integer sign");
+  if (sign == H5T_SGN_2) return size <= 8 ? "ok" : "wider than int64";
+  return size < 8 ? "ok" : "unsigned 64-bit values above 2^63-1 do not fit int64";
+}
+
+template <class T>
+Array<T> readLossless(const Object& parent, const std::string& name, bool wantFloat,
+                      hid_t memType) {
+  Object dset = openDataset(parent, name);
+  const Where& at = dset.at;
+  Handle type(check(H5Dget_type(dset.id()), at, "cannot get the dataset type"), H5Tclose);
+  const std::string problem = losslessProblem(type.get(), wantFloat, at);
+  if (problem != "ok")
+    fail<FormatError>(at, "has dtype " + dtypeName(type.get()) + ", expected " +
+                              (wantFloat ? "float64" : "int64") +
+                              (problem.empty() ? "" : " (" + problem + ")"));
+  Array<T> a = shapeOf<T>(dset);
+  if (a.values.empty()) return a;
+  if (H5Dget_storage_size(dset.id()) == 0)
+    fail<FormatError>(at, "has " + std::to_string(a.values.size()) +
+                              " elements but no stored data (created, never written)");
+  readWhole(dset, memType, a.values.data());
+  return a;
+}
+
+herr_t collectDataset(hid_t, const char* name, const H5O_info_t* info, void* client) {
+  if (info->type == H5O_TYPE_DATASET)
+    static_cast<std::vector<std::string>*>(client)->emplace_back(name);
+  return 0;
 }
 
 Object openAttribute(const Object& obj, const std::string& name) {
@@ -296,6 +411,85 @@ Array<double> readDoubles(const Object& parent, const std::string& name) {
 
 Array<std::int64_t> readInts(const Object& parent, const std::string& name) {
   return readArray<std::int64_t>(parent, name, H5T_INTEGER, H5T_NATIVE_INT64, "integer");
+}
+
+void writeChecksummedDataset(const Object& parent, const std::string& name, const double* data,
+                             const std::vector<hsize_t>& dims, const std::string& units) {
+  const Handle dcpl = checksummedLayout(dims, sizeof(double), childWhere(parent, name));
+  writeArray(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, dims, units, dcpl.get());
+}
+
+void writeChecksummedDataset(const Object& parent, const std::string& name,
+                             const std::int64_t* data, const std::vector<hsize_t>& dims,
+                             const std::string& units) {
+  const Handle dcpl = checksummedLayout(dims, sizeof(std::int64_t), childWhere(parent, name));
+  writeArray(parent, name, H5T_STD_I64LE, H5T_NATIVE_INT64, data, dims, units, dcpl.get());
+}
+
+Array<double> readFloat64(const Object& parent, const std::string& name) {
+  return readLossless<double>(parent, name, true, H5T_NATIVE_DOUBLE);
+}
+
+Array<std::int64_t> readInt64(const Object& parent, const std::string& name) {
+  return readLossless<std::int64_t>(parent, name, false, H5T_NATIVE_INT64);
+}
+
+std::string dtypeName(hid_t type) {
+  const std::size_t bits = 8 * H5Tget_size(type);
+  switch (H5Tget_class(type)) {
+  case H5T_INTEGER:
+    return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+  case H5T_FLOAT:
+    return "float" + std::to_string(bits);
+  case H5T_STRING:
+    return H5Tis_variable_str(type) > 0 ? "string (variable-length)" : "string";
+  case H5T_COMPOUND:
+    return "compound";
+  case H5T_ENUM:
+    return "enum";
+  case H5T_ARRAY:
+    return "array";
+  case H5T_VLEN:
+    return "variable-length sequence";
+  case H5T_OPAQUE:
+    return "opaque";
+  case H5T_REFERENCE:
+    return "reference";
+  case H5T_BITFIELD:
+    return "bitfield";
+  default:
+    return "unknown";
+  }
+}
+
+ChecksumSurvey verifyChecksums(const Object& group) {
+  std::vector<std::string> names;
+  check(H5Ovisit2(group.id(), H5_INDEX_NAME, H5_ITER_INC, collectDataset, &names, H5O_INFO_BASIC),
+        group.at, "cannot list the datasets");
+  ChecksumSurvey survey;
+  for (const std::string& name : names) {
+    const Object dset = openDataset(group, name);
+    if (!hasFletcher32(dset)) {
+      ++survey.plain;
+      continue;
+    }
+    ++survey.checksummed;
+    Handle type(check(H5Dget_type(dset.id()), dset.at, "cannot get the dataset type"), H5Tclose);
+    Handle native(check(H5Tget_native_type(type.get(), H5T_DIR_DEFAULT), dset.at,
+                        "cannot get the native type"),
+                  H5Tclose);
+    const std::size_t size = H5Tget_size(native.get());
+    if (size == 0) fail(dset.at, "cannot get the type size");
+    const Array<unsigned char> shape = shapeOf<unsigned char>(dset);
+    std::vector<unsigned char> bytes;
+    try {
+      bytes.resize(shape.values.size() * size);
+    } catch (const std::exception&) {
+      fail<FormatError>(dset.at, "is too large to read into memory");
+    }
+    if (!bytes.empty()) readWhole(dset, native.get(), bytes.data());
+  }
+  return survey;
 }
 
 void writeAttribute(const Object& obj, const std::string& name, const std::string& value) {

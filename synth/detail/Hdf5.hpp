@@ -111,6 +111,30 @@ void writeDataset(const Object& parent, const std::string& name, const std::int6
 Array<double> readDoubles(const Object& parent, const std::string& name);
 Array<std::int64_t> readInts(const Object& parent, const std::string& name);
 
+/// Writes a row-major dataset chunked (chunks of at most 1 MiB) with HDF5's Fletcher32 checksum
+/// filter, so a corrupted byte fails the read; a scalar or empty dataset is written plainly.
+void writeChecksummedDataset(const Object& parent, const std::string& name, const double* data,
+                             const std::vector<hsize_t>& dims, const std::string& units = "");
+void writeChecksummedDataset(const Object& parent, const std::string& name,
+                             const std::int64_t* data, const std::vector<hsize_t>& dims,
+                             const std::string& units = "");
+/// Reads a whole dataset that must convert to float64 (int64) without loss: IEEE floats of at
+/// most 8 bytes (signed integers of at most 8 bytes, unsigned of at most 4), any byte order.
+/// FormatError naming the dtype otherwise, for a dataset with no stored data, and "checksum
+/// mismatch" when the Fletcher32 filter finds the stored bytes changed.
+Array<double> readFloat64(const Object& parent, const std::string& name);
+Array<std::int64_t> readInt64(const Object& parent, const std::string& name);
+/// numpy's name for an HDF5 datatype, for messages: float64, int32, uint64, string, compound, ...
+std::string dtypeName(hid_t type);
+
+/// Datasets below a group: how many carry the Fletcher32 filter and how many do not.
+struct ChecksumSurvey {
+  int checksummed = 0, plain = 0;
+};
+/// Reads every dataset below `group` that carries Fletcher32 (FormatError "checksum mismatch"
+/// naming the first corrupt one) and counts those that do not.
+ChecksumSurvey verifyChecksums(const Object& group);
+
 /// Scalar attributes. Strings are fixed-length, null-terminated, ASCII (UTF-8 if not ASCII).
 void writeAttribute(const Object& obj, const std::string& name, const std::string& value);
 void writeAttribute(const Object& obj, const std::string& name, double value);
