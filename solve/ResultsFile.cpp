@@ -45,13 +45,33 @@ std::string ResultUnits::energy() const {
   return units.force + "*" + units.length;
 }
 
+/// A new file on disk (truncating one of the name), for streaming.
+h5::Object createOnDisk(const std::string& label, const std::filesystem::path& path) {
+  const h5::Where at{label, "/"};
+  return {h5::Handle(h5::check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), at,
+                               "cannot create the file " + path.string()),
+                     H5Fclose),
+          at};
+}
+
+/// A dataset that grows by rows.
+struct Growing {
+  h5::Object dataset;
+  std::size_t columns; // 0: one-dimensional
+  hsize_t rows = 0;
+};
+
 struct ResultsWriter::Impl {
   h5::QuietErrors quiet; // failures are thrown with the error stack, not printed
   std::string label;
+  bool onDisk = false;
   h5::Object file;
   std::map<std::string, h5::Object> groups;
+  std::vector<Growing> growing;
 
   explicit Impl(const std::string& l) : label(l), file(h5::createInMemoryFile(l)) {}
+  Impl(const std::string& l, const std::filesystem::path& path)
+      : label(l), onDisk(true), file(createOnDisk(l, path)) {}
 
   const h5::Object& group(const std::string& path) {
     if (path == "/") return file;
@@ -74,6 +94,8 @@ struct ResultsWriter::Impl {
 };
 
 ResultsWriter::ResultsWriter(const std::string& label) : impl_(std::make_unique<Impl>(label)) {}
+ResultsWriter::ResultsWriter(const std::string& label, const std::filesystem::path& file)
+    : impl_(std::make_unique<Impl>(label, file)) {}
 ResultsWriter::~ResultsWriter() = default;
 
 namespace {
@@ -81,8 +103,7 @@ namespace {
 std::vector<hsize_t> toHsize(const std::vector<std::uint64_t>& dims, size_t count,
                              const std::string& path) {
   size_t n = 1;
-  for (auto d : dims)
-    n *= d;
+  for (auto d : dims) n *= d;
   if (n != count)
     throw std::invalid_argument("results dataset " + path + ": " + std::to_string(count) +
                                 " values do not fill the given shape");
@@ -105,21 +126,79 @@ void ResultsWriter::dataset(const std::string& path, const std::vector<std::int6
                    units);
 }
 
+std::size_t ResultsWriter::growingDataset(const std::string& path, std::size_t columns,
+                                          std::size_t chunkRows, const std::string& units) {
+  const auto [parentPath, name] = splitPath(path);
+  const h5::Object& parent = impl_->group(parentPath);
+  const h5::Where at{impl_->label, path};
+  const int rank = columns == 0 ? 1 : 2;
+  const hsize_t dims[2] = {0, columns}, maxDims[2] = {H5S_UNLIMITED, columns},
+                chunk[2] = {std::max<hsize_t>(chunkRows, 1), std::max<std::size_t>(columns, 1)};
+  h5::Handle space(h5::check(H5Screate_simple(rank, dims, maxDims), at, "cannot create its space"),
+                   H5Sclose);
+  h5::Handle dcpl(h5::check(H5Pcreate(H5P_DATASET_CREATE), at, "cannot create a property list"),
+                  H5Pclose);
+  h5::check(H5Pset_chunk(dcpl.get(), rank, chunk), at, "cannot set the chunk size");
+  h5::Object ds{h5::Handle(h5::check(H5Dcreate2(parent.id(), name.c_str(), H5T_IEEE_F64LE,
+                                                space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                                     at, "cannot create the dataset"),
+                           H5Dclose),
+                at};
+  if (!units.empty()) h5::writeAttribute(ds, "units", units);
+  impl_->growing.push_back({std::move(ds), columns});
+  return impl_->growing.size() - 1;
+}
+
+void ResultsWriter::appendRows(std::size_t dataset, const double* rows, std::size_t n) {
+  Growing& g = impl_->growing.at(dataset);
+  if (n == 0) return;
+  const h5::Where& at = g.dataset.at;
+  const int rank = g.columns == 0 ? 1 : 2;
+  const hsize_t size[2] = {g.rows + n, g.columns}, start[2] = {g.rows, 0},
+                count[2] = {n, g.columns};
+  h5::check(H5Dset_extent(g.dataset.id(), size), at, "cannot extend the dataset");
+  h5::Handle file(h5::check(H5Dget_space(g.dataset.id()), at, "cannot get its space"), H5Sclose);
+  h5::check(H5Sselect_hyperslab(file.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), at,
+            "cannot select the new rows");
+  h5::Handle memory(h5::check(H5Screate_simple(rank, count, nullptr), at, "cannot create a space"),
+                    H5Sclose);
+  h5::check(
+      H5Dwrite(g.dataset.id(), H5T_NATIVE_DOUBLE, memory.get(), file.get(), H5P_DEFAULT, rows), at,
+      "cannot write the rows");
+  g.rows += n;
+}
+
+std::size_t ResultsWriter::rowCount(std::size_t dataset) const {
+  return static_cast<std::size_t>(impl_->growing.at(dataset).rows);
+}
+
+namespace {
+
+/// Writes the attribute `name` of `o`, replacing one of that name.
+template <class V> void replaceAttribute(const h5::Object& o, const std::string& name, const V& v) {
+  if (h5::hasAttribute(o, name))
+    h5::check(H5Adelete(o.id(), name.c_str()), o.at, "cannot replace the attribute " + name);
+  h5::writeAttribute(o, name, v);
+}
+
+} // namespace
+
 void ResultsWriter::attribute(const std::string& path, const std::string& name,
                               const std::string& value) {
-  impl_->withObject(path, [&](const h5::Object& o) { h5::writeAttribute(o, name, value); });
+  impl_->withObject(path, [&](const h5::Object& o) { replaceAttribute(o, name, value); });
 }
 
 void ResultsWriter::attribute(const std::string& path, const std::string& name, double value) {
-  impl_->withObject(path, [&](const h5::Object& o) { h5::writeAttribute(o, name, value); });
+  impl_->withObject(path, [&](const h5::Object& o) { replaceAttribute(o, name, value); });
 }
 
 void ResultsWriter::attribute(const std::string& path, const std::string& name,
                               std::int64_t value) {
-  impl_->withObject(path, [&](const h5::Object& o) { h5::writeAttribute(o, name, value); });
+  impl_->withObject(path, [&](const h5::Object& o) { replaceAttribute(o, name, value); });
 }
 
 void ResultsWriter::save(const std::filesystem::path& file) {
+  if (impl_->onDisk) throw std::logic_error("ResultsWriter::save: the writer streams to disk");
   const std::vector<unsigned char> image = h5::fileImage(impl_->file);
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   if (!out) throw ResultsFileError(file.string() + ": cannot create: " + std::strerror(errno));
@@ -127,6 +206,16 @@ void ResultsWriter::save(const std::filesystem::path& file) {
             static_cast<std::streamsize>(image.size()));
   out.flush();
   if (!out) throw ResultsFileError(file.string() + ": cannot write: " + std::strerror(errno));
+}
+
+void ResultsWriter::flush() {
+  h5::check(H5Fflush(impl_->file.id(), H5F_SCOPE_GLOBAL), impl_->file.at, "cannot flush the file");
+}
+
+void ResultsWriter::close() {
+  impl_->growing.clear();
+  impl_->groups.clear();
+  h5::closeFile(impl_->file);
 }
 
 } // namespace flexdyn::solve

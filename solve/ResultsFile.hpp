@@ -1,8 +1,10 @@
 #pragma once
 // A results file (HDF5, docs/schema.md "Results"): datasets and attributes at slash paths,
-// built in memory and written in one piece, so a caller can write it to a temporary name and
-// rename it (tools/flexdyn/AtomicOutput.hpp). Shared by `flexdyn transient` and the coupled
-// solver. HDF5 failures throw synth::DatabaseError with HDF5's error stack.
+// either built in memory and written in one piece (save), or streamed to a file on disk with
+// datasets that grow row by row (chunked, extendible: a long run's memory stays flat), valid
+// after every flush(). Either way the caller writes to a temporary name and renames it
+// (tools/flexdyn/AtomicOutput.hpp). Shared by `flexdyn transient` and the coupled solver. HDF5
+// failures throw synth::DatabaseError with HDF5's error stack.
 
 #include "fem/Model.hpp"
 
@@ -38,8 +40,10 @@ struct ResultUnits {
 
 class ResultsWriter {
 public:
-  /// `label` names the file in messages (the final path).
+  /// In memory; `label` names the file in messages (the final path).
   explicit ResultsWriter(const std::string& label);
+  /// Streaming into `file` on disk (created, or truncated); `label` names it in messages.
+  ResultsWriter(const std::string& label, const std::filesystem::path& file);
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
@@ -49,13 +53,27 @@ public:
                const std::vector<std::uint64_t>& dims, const std::string& units = "");
   void dataset(const std::string& path, const std::vector<std::int64_t>& data,
                const std::vector<std::uint64_t>& dims, const std::string& units = "");
-  /// Scalar attribute on the group or dataset at `path` ("/" for the root).
+  /// A float64 dataset of `columns` columns (0: one-dimensional) and no rows yet, extended by
+  /// appendRows, in chunks of `chunkRows` rows. Returns its handle for appendRows.
+  std::size_t growingDataset(const std::string& path, std::size_t columns, std::size_t chunkRows,
+                             const std::string& units = "");
+  /// Appends `n` rows (row-major, n x columns values) to a growing dataset.
+  void appendRows(std::size_t dataset, const double* rows, std::size_t n);
+  /// Rows in a growing dataset.
+  std::size_t rowCount(std::size_t dataset) const;
+
+  /// Scalar attribute on the group or dataset at `path` ("/" for the root); replaces one of the
+  /// same name.
   void attribute(const std::string& path, const std::string& name, const std::string& value);
   void attribute(const std::string& path, const std::string& name, double value);
   void attribute(const std::string& path, const std::string& name, std::int64_t value);
 
-  /// Writes the complete file to `file` (use a temporary and rename for atomicity).
+  /// In memory: writes the complete file to `file` (use a temporary and rename for atomicity).
   void save(const std::filesystem::path& file);
+  /// On disk: writes everything out, so that the file is valid as it stands.
+  void flush();
+  /// On disk: flushes and closes the file (the writer is then done).
+  void close();
 
 private:
   struct Impl;

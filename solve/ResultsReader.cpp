@@ -82,6 +82,10 @@ ResultsReader::ResultsReader(const std::filesystem::path& file)
   } catch (const synth::DatabaseError& e) {
     rethrow(e);
   }
+  status_ = rootAttribute("status").value_or("complete");
+  if (status_ == "running")
+    throw ResultsReadError(file.string() + ": is incomplete: the run that wrote it did not finish "
+                                           "(status running: it was killed, or is still running)");
   if (!hasDataset("/time"))
     throw ResultsReadError(file.string() + ": /time: is missing (not a results file)");
   ResultsSeries t = read("/time");
@@ -92,6 +96,16 @@ ResultsReader::ResultsReader(const std::filesystem::path& file)
 }
 
 ResultsReader::~ResultsReader() = default;
+
+std::string ResultsReader::incompleteWarning() const {
+  if (status_ == "complete") return "";
+  std::ostringstream w;
+  w.precision(10);
+  w << file_.string() << ": status " << status_;
+  if (const auto m = rootAttribute("status_message")) w << ": " << *m;
+  w << " (results end at t = " << time_.back() << ")";
+  return w.str();
+}
 
 bool ResultsReader::hasDataset(const std::string& path) const {
   const h5::QuietErrors quiet;
@@ -162,8 +176,7 @@ ResultsSeries ResultsReader::read(const std::string& path) const {
     if (!o || H5Iget_type(o->id()) != H5I_DATASET)
       throw ResultsReadError(file_.string() + ": " + path + ": no such dataset");
     std::string parentPath;
-    for (size_t i = 0; i + 1 < parts.size(); ++i)
-      parentPath += "/" + parts[i];
+    for (size_t i = 0; i + 1 < parts.size(); ++i) parentPath += "/" + parts[i];
     const std::optional<h5::Object> parent =
         parentPath.empty() ? std::nullopt : openPath(impl_->root(), parentPath);
     h5::Array<double> a = h5::readDoubles(parent ? *parent : impl_->root(), parts.back());
@@ -171,8 +184,7 @@ ResultsSeries ResultsReader::read(const std::string& path) const {
     s.values = std::move(a.values);
     s.units = stringAttribute(*o, "units");
     std::stringstream cols(stringAttribute(*o, "columns"));
-    for (std::string c; cols >> c;)
-      s.columns.push_back(c);
+    for (std::string c; cols >> c;) s.columns.push_back(c);
   } catch (const synth::DatabaseError& e) {
     rethrow(e);
   }

@@ -32,6 +32,7 @@ struct ResultsSeries {
 class ResultsReader {
 public:
   /// Opens `file` read-only and reads /time (a 1-D float dataset of at least one sample).
+  /// ResultsReadError for a file whose run did not finish (root `status` "running": killed).
   explicit ResultsReader(const std::filesystem::path& file);
   ~ResultsReader();
   ResultsReader(const ResultsReader&) = delete;
@@ -41,6 +42,13 @@ public:
   const std::vector<double>& time() const { return time_; }
   /// Units of /time: its `units` attribute, else the root `units_time`; "" if neither.
   const std::string& timeUnits() const { return timeUnits_; }
+
+  /// The root's `status`: "complete", "interrupted" or "failed" (the results end early);
+  /// "complete" for a file without one (written before runs were streamed).
+  const std::string& status() const { return status_; }
+  /// For a file whose results end early: "FILE: status interrupted: ... (results end at t = T)";
+  /// "" when complete.
+  std::string incompleteWarning() const;
 
   /// Whether `path` (absolute, e.g. "/loads/array1/modal_acceleration/force") names a dataset.
   bool hasDataset(const std::string& path) const;
@@ -61,6 +69,7 @@ private:
   std::filesystem::path file_;
   std::vector<double> time_;
   std::string timeUnits_;
+  std::string status_ = "complete";
 };
 
 } // namespace flexdyn::solve

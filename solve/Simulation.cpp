@@ -52,6 +52,8 @@ const char* toString(SimulationStatus s) {
     return "singular mass matrix";
   case SimulationStatus::NonFinite:
     return "non-finite state";
+  case SimulationStatus::Interrupted:
+    return "interrupted";
   }
   return "?";
 }
@@ -195,25 +197,45 @@ void check(int flag, const char* what) {
                              CVodeGetReturnFlagName(flag));
 }
 
-/// Output recording and failure reports shared by the integrators.
+/// Output recording (or streaming, SimulationOptions::output) and failure reports shared by the
+/// integrators.
 struct Recorder {
   FirstOrderSystem& system;
   SimulationResult& res;
-  EvaluationStatus record(double t, const Eigen::VectorXd& y) {
-    Snapshot s;
+  const SimulationOptions& options;
+  Snapshot work; // streaming: each output's snapshot, reused
+
+  /// Records the output at t; false (with the failure set) if it cannot be kept.
+  bool record(double t, const Eigen::VectorXd& y) {
+    Snapshot kept;
+    Snapshot& s = options.output ? work : kept;
     const EvaluationStatus st = system.snapshot(t, y, s);
-    if (st != EvaluationStatus::Ok) return st;
-    res.time.push_back(t);
-    res.states.push_back(y);
-    res.snapshots.push_back(std::move(s));
-    return st;
+    if (st != EvaluationStatus::Ok) {
+      fail(statusOf(st), t, describe(st));
+      return false;
+    }
+    ++res.outputs;
+    if (options.output) {
+      const std::string why = options.output(t, y, s);
+      if (!why.empty()) {
+        fail(SimulationStatus::NonFinite, t, why);
+        return false;
+      }
+    } else {
+      res.time.push_back(t);
+      res.states.push_back(y);
+      res.snapshots.push_back(std::move(kept));
+    }
+    return true;
   }
   void fail(SimulationStatus s, double t, const std::string& what) {
     res.status = s;
     res.failureTime = t;
     std::ostringstream m;
     m.precision(10);
-    m << "simulation failed at t = " << t << ": " << what;
+    m << (s == SimulationStatus::Interrupted ? "simulation interrupted at t = "
+                                             : "simulation failed at t = ")
+      << t << ": " << what;
     res.message = m.str();
   }
   static SimulationStatus statusOf(EvaluationStatus e) {
@@ -225,16 +247,24 @@ struct Recorder {
                ? std::string("the system mass matrix is singular or not positive definite")
                : std::string("the accelerations are not finite");
   }
-  /// Records the output at t_k; false (with the failure set) if it cannot.
+  /// Records the output at t_k; false (with the failure or the interruption set) to stop.
   bool output(double t, const Eigen::VectorXd& y) {
-    if (!y.allFinite()) {
-      fail(SimulationStatus::NonFinite, t, "the state is not finite");
+    for (Eigen::Index i = 0; i < y.size(); ++i)
+      if (!std::isfinite(y[i])) {
+        const std::string name =
+            options.stateName ? options.stateName(i) : "y[" + std::to_string(i) + "]";
+        fail(SimulationStatus::NonFinite, t,
+             "the state is not finite: " + name +
+                 " (the response diverges: check the loads, the step or the tolerances)");
+        return false;
+      }
+    if (!record(t, y)) return false;
+    if (options.interrupt && *options.interrupt != 0) {
+      fail(SimulationStatus::Interrupted, t,
+           "signal " + std::to_string(*options.interrupt) + " (results kept up to this time)");
       return false;
     }
-    const EvaluationStatus st = record(t, y);
-    if (st == EvaluationStatus::Ok) return true;
-    fail(statusOf(st), t, describe(st));
-    return false;
+    return true;
   }
 };
 
@@ -601,18 +631,17 @@ std::vector<double> outputTimes(const SimulationOptions& o, const Eigen::VectorX
 /// The output at t = 0, then the integrator `run` over `times`.
 template <class Run>
 SimulationResult integrate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
-                           const std::vector<double>& times, Run&& run) {
+                           const SimulationOptions& options, const std::vector<double>& times,
+                           Run&& run) {
   SimulationResult res;
-  res.time.reserve(times.size());
-  res.states.reserve(times.size());
-  res.snapshots.reserve(times.size());
-  Recorder out{system, res};
-  const auto start = std::chrono::steady_clock::now();
-  const EvaluationStatus s0 = out.record(0.0, y0);
-  if (s0 != EvaluationStatus::Ok) {
-    out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
-    return res;
+  if (!options.output) {
+    res.time.reserve(times.size());
+    res.states.reserve(times.size());
+    res.snapshots.reserve(times.size());
   }
+  Recorder out{system, res, options, {}};
+  const auto start = std::chrono::steady_clock::now();
+  if (!out.output(0.0, y0)) return res;
   run(out);
   res.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   system.holdMass(false);
@@ -625,7 +654,7 @@ SimulationResult simulate(CoupledSystem& system, const Eigen::VectorXd& y0,
                           const SimulationOptions& o) {
   const std::vector<double> times = outputTimes(o, y0, system.stateSize());
   CoupledOde ode(system);
-  return integrate(ode, y0, times, [&](Recorder& out) {
+  return integrate(ode, y0, o, times, [&](Recorder& out) {
     if (fixedStep(o.integrator))
       runNewmark(system, nullptr, y0, o, times, out);
     else
@@ -640,14 +669,15 @@ SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
                                             "integrated by CVODE (adams or bdf), not ") +
                                 toString(o.integrator));
   const std::vector<double> times = outputTimes(o, y0, system.stateSize());
-  return integrate(system, y0, times, [&](Recorder& out) { runCvode(system, y0, o, times, out); });
+  return integrate(system, y0, o, times,
+                   [&](Recorder& out) { runCvode(system, y0, o, times, out); });
 }
 
 SimulationResult simulate(ControlLoop& loop, const Eigen::VectorXd& y0,
                           const SimulationOptions& o) {
   const std::vector<double> times = outputTimes(o, y0, loop.stateSize());
   ControlledOde ode(loop, o.duration);
-  return integrate(ode, y0, times, [&](Recorder& out) {
+  return integrate(ode, y0, o, times, [&](Recorder& out) {
     if (fixedStep(o.integrator))
       runNewmark(loop.structure(), &loop, y0, o, times, out);
     else

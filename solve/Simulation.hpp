@@ -21,6 +21,7 @@
 #include "solve/CoupledSystem.hpp"
 
 #include <Eigen/Dense>
+#include <csignal>
 #include <functional>
 #include <optional>
 #include <string>
@@ -50,9 +51,18 @@ struct SimulationOptions {
   int massUpdateSteps = 0; // 0: M(q) at every evaluation; k: refactor every k steps
   /// Called at each output time with the fraction done (progress reports).
   std::function<void(double t, double fraction)> progress;
+  /// Streaming: receives each output (from t = 0) instead of SimulationResult's time, states and
+  /// snapshots, which then stay empty. Returns "" to go on, or why the output cannot be kept (a
+  /// non-finite load, say): the run then stops there with NonFinite and that message.
+  std::function<std::string(double t, const Eigen::VectorXd& y, const Snapshot& s)> output;
+  /// Nonzero (a signal's number, set by its handler) stops the run after the next output, with
+  /// status Interrupted.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
+  /// Names state y[i] in failure messages ("appendage right mode 3 rate"); "y[i]" without it.
+  std::function<std::string(Eigen::Index i)> stateName;
 };
 
-enum class SimulationStatus { Success, IntegratorFailure, SingularMass, NonFinite };
+enum class SimulationStatus { Success, IntegratorFailure, SingularMass, NonFinite, Interrupted };
 const char* toString(SimulationStatus s);
 
 /// A located switching event: the time, the switching function and the direction of its crossing
@@ -65,8 +75,9 @@ struct SimulationEvent {
 
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::Success;
-  std::string message; // failures: what and when
+  std::string message; // failures and interruptions: what and when
   double failureTime = 0;
+  long outputs = 0; // outputs taken (also when streamed)
   std::vector<double> time;
   std::vector<Eigen::VectorXd> states; // y at each output time
   std::vector<Snapshot> snapshots;     // accelerations and loads at each output time

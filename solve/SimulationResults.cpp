@@ -2,7 +2,10 @@
 
 #include "solve/ResultsFile.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -53,41 +56,44 @@ std::string unitsOf(SignalKind kind, const synth::Units& u) {
   return "1";
 }
 
-/// Series built column by column from the results at each output time.
+using Row = std::function<void(const Eigen::VectorXd& y, const Snapshot& s, double* row)>;
+using Value = std::function<double(const Eigen::VectorXd& y, const Snapshot& s, Eigen::Index c)>;
+
+/// The series definitions, each a row function of one output.
 struct SeriesBuilder {
-  const SimulationResult& r;
-  std::vector<SeriesTable> out;
-  void add(std::string path, std::vector<std::string> cols, std::string units,
-           const std::function<double(Eigen::Index, Eigen::Index)>& value) {
-    const auto nt = static_cast<Eigen::Index>(r.time.size());
-    SeriesTable s{std::move(path), std::move(cols), std::move(units), {}};
-    s.values.resize(nt, static_cast<Eigen::Index>(s.columns.size()));
-    for (Eigen::Index k = 0; k < nt; ++k)
-      for (Eigen::Index c = 0; c < s.values.cols(); ++c) s.values(k, c) = value(k, c);
-    out.push_back(std::move(s));
+  std::vector<SeriesDefinition> out;
+  void addRow(std::string path, std::vector<std::string> cols, std::string units, Row row) {
+    out.push_back({std::move(path), std::move(cols), std::move(units), std::move(row)});
   }
-  const Eigen::VectorXd& y(Eigen::Index k) const { return r.states[static_cast<std::size_t>(k)]; }
-  const Snapshot& snap(Eigen::Index k) const { return r.snapshots[static_cast<std::size_t>(k)]; }
+  void add(std::string path, std::vector<std::string> cols, std::string units, Value value) {
+    const auto n = static_cast<Eigen::Index>(cols.size());
+    addRow(std::move(path), std::move(cols), std::move(units),
+           [n, value = std::move(value)](const Eigen::VectorXd& y, const Snapshot& s, double* row) {
+             for (Eigen::Index c = 0; c < n; ++c) row[c] = value(y, s, c);
+           });
+  }
 
   /// Position, attitude, velocity (at nv in y), rate (nv + 3) and the rigid accelerations.
   void rigid(const synth::Units& u, Eigen::Index nv) {
     const std::string L = u.length, T = u.time;
     const std::vector<std::string> xyz{"x", "y", "z"};
-    add("/states/position", xyz, L, [&](auto k, auto c) { return y(k)[c]; });
-    add("/states/attitude", {"w", "x", "y", "z"}, "1", [&](auto k, auto c) { return y(k)[3 + c]; });
-    add("/states/attitude_euler_321_deg", {"roll", "pitch", "yaw"}, "deg", [&](auto k, auto c) {
-      const Eigen::Matrix3d C =
-          CoupledSystem::attitude(y(k).data()); // C = Rz(yaw) Ry(pitch) Rx(roll)
-      const double e[3] = {std::atan2(C(2, 1), C(2, 2)), std::asin(std::clamp(-C(2, 0), -1.0, 1.0)),
-                           std::atan2(C(1, 0), C(0, 0))};
-      return e[c] * 180.0 / M_PI;
-    });
-    add("/states/velocity", xyz, L + "/" + T, [&](auto k, auto c) { return y(k)[nv + c]; });
-    add("/states/rate", xyz, "rad/" + T, [&](auto k, auto c) { return y(k)[nv + 3 + c]; });
+    add("/states/position", xyz, L, [](auto& y, auto&, auto c) { return y[c]; });
+    add("/states/attitude", {"w", "x", "y", "z"}, "1",
+        [](auto& y, auto&, auto c) { return y[3 + c]; });
+    addRow("/states/attitude_euler_321_deg", {"roll", "pitch", "yaw"}, "deg",
+           [](const Eigen::VectorXd& y, const Snapshot&, double* row) {
+             const Eigen::Matrix3d C =
+                 CoupledSystem::attitude(y.data()); // Rz(yaw) Ry(pitch) Rx(roll)
+             row[0] = std::atan2(C(2, 1), C(2, 2)) * 180.0 / M_PI;
+             row[1] = std::asin(std::clamp(-C(2, 0), -1.0, 1.0)) * 180.0 / M_PI;
+             row[2] = std::atan2(C(1, 0), C(0, 0)) * 180.0 / M_PI;
+           });
+    add("/states/velocity", xyz, L + "/" + T, [nv](auto& y, auto&, auto c) { return y[nv + c]; });
+    add("/states/rate", xyz, "rad/" + T, [nv](auto& y, auto&, auto c) { return y[nv + 3 + c]; });
     add("/accelerations/linear", xyz, L + "/" + T + "^2",
-        [&](auto k, auto c) { return snap(k).acceleration[c]; });
+        [](auto&, auto& s, auto c) { return s.acceleration[c]; });
     add("/accelerations/angular", xyz, "rad/" + T + "^2",
-        [&](auto k, auto c) { return snap(k).acceleration[3 + c]; });
+        [](auto&, auto& s, auto c) { return s.acceleration[3 + c]; });
   }
 
   /// Appendage j's interaction loads by both methods, S axes (Figure 5).
@@ -96,13 +102,13 @@ struct SeriesBuilder {
     const std::vector<std::string> xyz{"x", "y", "z"};
     const std::string base = "/loads/" + name;
     add(base + "/modal_acceleration/force", xyz, F,
-        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].force[c]; });
+        [j](auto&, auto& s, auto c) { return s.modalAcceleration[j].force[c]; });
     add(base + "/modal_acceleration/moment", xyz, Mo,
-        [&, j](auto k, auto c) { return snap(k).modalAcceleration[j].moment[c]; });
+        [j](auto&, auto& s, auto c) { return s.modalAcceleration[j].moment[c]; });
     add(base + "/modal_displacement/force", xyz, F,
-        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].force[c]; });
+        [j](auto&, auto& s, auto c) { return s.modalDisplacement[j].force[c]; });
     add(base + "/modal_displacement/moment", xyz, Mo,
-        [&, j](auto k, auto c) { return snap(k).modalDisplacement[j].moment[c]; });
+        [j](auto&, auto& s, auto c) { return s.modalDisplacement[j].moment[c]; });
   }
 
   /// Appendage j's section loads by both methods (appendage axes, about each cut).
@@ -113,13 +119,13 @@ struct SeriesBuilder {
     for (std::size_t c = 0; c < cuts.size(); ++c) {
       const std::string cb = "/loads/" + name + "/sections/" + cuts[c].name;
       add(cb + "/force", xyz, F,
-          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].force[i]; });
+          [j, c](auto&, auto& s, auto i) { return s.sections[j][c].force[i]; });
       add(cb + "/moment", xyz, Mo,
-          [&, j, c](auto k, auto i) { return snap(k).sections[j][c].moment[i]; });
+          [j, c](auto&, auto& s, auto i) { return s.sections[j][c].moment[i]; });
       add(cb + "/modal_displacement/force", xyz, F,
-          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].force[i]; });
+          [j, c](auto&, auto& s, auto i) { return s.sectionsModalDisplacement[j][c].force[i]; });
       add(cb + "/modal_displacement/moment", xyz, Mo,
-          [&, j, c](auto k, auto i) { return snap(k).sectionsModalDisplacement[j][c].moment[i]; });
+          [j, c](auto&, auto& s, auto i) { return s.sectionsModalDisplacement[j][c].moment[i]; });
     }
   }
 
@@ -128,10 +134,9 @@ struct SeriesBuilder {
     const std::vector<std::string> xyz{"x", "y", "z"};
     for (std::size_t f = 0; f < n; ++f) {
       const std::string b = "/forces/" + std::to_string(f + 1);
-      add(b + "/force", xyz, u.force,
-          [&, f](auto k, auto c) { return snap(k).forces[f].force[c]; });
+      add(b + "/force", xyz, u.force, [f](auto&, auto& s, auto c) { return s.forces[f].force[c]; });
       add(b + "/moment", xyz, u.force + "*" + u.length,
-          [&, f](auto k, auto c) { return snap(k).forces[f].moment[c]; });
+          [f](auto&, auto& s, auto c) { return s.forces[f].moment[c]; });
     }
   }
 
@@ -143,8 +148,8 @@ struct SeriesBuilder {
       for (std::size_t k = 0; k < signals.size(); ++k) {
         const std::string& n = signals[k].name; // unique within a system (ControlLoop.hpp)
         add("/control/" + name + "/" + n, {n}, unitsOf(signals[k].kind, u),
-            [this, i, k](auto t, auto) {
-              return snap(t).controlSignals[i][static_cast<Eigen::Index>(k)];
+            [i, k](auto&, auto& s, auto) {
+              return s.controlSignals[i][static_cast<Eigen::Index>(k)];
             });
       }
       ++i;
@@ -154,22 +159,15 @@ struct SeriesBuilder {
       group(loop.trackerName(k), loop.trackerSignals(k));
     if (!loop.orbitSignals().empty()) group("orbit", loop.orbitSignals());
     add("/control/torque", {"x", "y", "z"}, u.force + "*" + u.length,
-        [this](auto t, auto c) { return snap(t).controlTorque[c]; });
-  }
-
-  std::vector<SeriesTable> finish() {
-    for (const SeriesTable& s : out)
-      if (!s.values.allFinite())
-        throw std::invalid_argument(s.path + ": non-finite values (not written)");
-    return std::move(out);
+        [](auto&, auto& s, auto c) { return s.controlTorque[c]; });
   }
 };
 
 /// The artificial-G run: rigid states, each appendage's Z1, Z2 and its interface loads.
-std::vector<SeriesTable> spinningSeries(const SimulationSetup& setup, const SimulationResult& r) {
+std::vector<SeriesDefinition> spinningSeries(const SimulationSetup& setup) {
   const ArtificialGravitySystem& sys = *setup.spinning;
   const synth::Units& u = setup.units;
-  SeriesBuilder b{r, {}};
+  SeriesBuilder b;
   b.rigid(u, 7);
   // Z has the units of q / x: x is scaled so that (w^2 m + k) / w = 1, [x] = sqrt(time/mass).
   const std::string Z = u.length + "*sqrt(" + u.mass + "/" + u.time + ")";
@@ -178,132 +176,167 @@ std::vector<SeriesTable> spinningSeries(const SimulationSetup& setup, const Simu
     const Eigen::Index off = sys.modalOffset(j), n = sys.pairCount(j);
     if (n > 0) {
       b.add(per("/states/" + name, "modal_z1"), numbered("pair", n), Z,
-            [&b, off](auto k, auto c) { return b.y(k)[off + c]; });
+            [off](auto& y, auto&, auto c) { return y[off + c]; });
       b.add(per("/states/" + name, "modal_z2"), numbered("pair", n), Z,
-            [&b, off, n](auto k, auto c) { return b.y(k)[off + n + c]; });
+            [off, n](auto& y, auto&, auto c) { return y[off + n + c]; });
     }
     b.interaction(u, name, j);
     b.sections(u, name, j, sys.cuts(j));
   }
   if (const Eigen::Index d = sys.damperOffset(); d >= 0) { // eq. 28-29
     const std::string w = "/control/wobble_damper/";
-    b.add(w + "gimbal_angle", {"angle"}, "rad", [&b, d](auto k, auto) { return b.y(k)[d]; });
+    b.add(w + "gimbal_angle", {"angle"}, "rad", [d](auto& y, auto&, auto) { return y[d]; });
     b.add(w + "gimbal_rate", {"rate"}, "rad/" + u.time,
-          [&b, d](auto k, auto) { return b.y(k)[d + 1]; });
+          [d](auto& y, auto&, auto) { return y[d + 1]; });
     b.add(w + "torque", {"x", "y", "z"}, u.force + "*" + u.length,
-          [&b](auto k, auto c) { return b.snap(k).controlTorque[c]; });
+          [](auto&, auto& s, auto c) { return s.controlTorque[c]; });
   }
   b.forces(u, setup.forceLabels.size());
-  return b.finish();
+  return std::move(b.out);
 }
 
 } // namespace
 
-std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const SimulationResult& r) {
-  if (setup.spinning) return spinningSeries(setup, r);
+std::vector<SeriesDefinition> simulationSeriesDefinitions(const SimulationSetup& setup) {
+  if (setup.spinning) return spinningSeries(setup);
   const CoupledSystem& sys = *setup.system;
   const synth::Units& u = setup.units;
-  const auto nt = static_cast<Eigen::Index>(r.time.size());
   const Eigen::Index nq = sys.nq();
   const std::string L = u.length, T = u.time, F = u.force, Mo = u.force + "*" + u.length;
-  SeriesBuilder b{r, {}};
-  auto add = [&](std::string path, std::vector<std::string> cols, std::string units,
-                 const std::function<double(Eigen::Index, Eigen::Index)>& value) {
-    b.add(std::move(path), std::move(cols), std::move(units), value);
-  };
-  auto y = [&](Eigen::Index k) -> const Eigen::VectorXd& { return b.y(k); };
-  auto snap = [&](Eigen::Index k) -> const Snapshot& { return b.snap(k); };
+  SeriesBuilder b;
   const std::vector<std::string> xyz{"x", "y", "z"};
   b.rigid(u, nq);
   auto modal = [&](const std::string& body, Eigen::Index off, Eigen::Index n) {
     if (n == 0) return;
-    add(per("/states/" + body, "modes"), numbered("mode", n), L,
-        [&, off](auto k, auto c) { return y(k)[off + 1 + c]; });
-    add(per("/states/" + body, "mode_rates"), numbered("mode", n), L + "/" + T,
-        [&, off](auto k, auto c) { return y(k)[nq + off + c]; });
-    add(per("/accelerations/" + body, "modes"), numbered("mode", n), L + "/" + T + "^2",
-        [&, off](auto k, auto c) { return snap(k).acceleration[off + c]; });
+    b.add(per("/states/" + body, "modes"), numbered("mode", n), L,
+          [off](auto& y, auto&, auto c) { return y[off + 1 + c]; });
+    b.add(per("/states/" + body, "mode_rates"), numbered("mode", n), L + "/" + T,
+          [nq, off](auto& y, auto&, auto c) { return y[nq + off + c]; });
+    b.add(per("/accelerations/" + body, "modes"), numbered("mode", n), L + "/" + T + "^2",
+          [off](auto&, auto& s, auto c) { return s.acceleration[off + c]; });
   };
   modal(sys.stationName(), 6, sys.stationModeCount());
   for (std::size_t j = 0; j < sys.appendageCount(); ++j) {
     const std::string name = sys.appendageName(j);
     const Eigen::Index h = sys.hingeOffset(j), nh = sys.hingeCount(j);
     if (nh > 0) {
-      add(per("/states/" + name, "hinge_angles"), numbered("axis", nh), "rad",
-          [&, h](auto k, auto c) { return y(k)[h + 1 + c]; });
-      add(per("/states/" + name, "hinge_rates"), numbered("axis", nh), "rad/" + T,
-          [&, h](auto k, auto c) { return y(k)[nq + h + c]; });
-      add(per("/accelerations/" + name, "hinge"), numbered("axis", nh), "rad/" + T + "^2",
-          [&, h](auto k, auto c) { return snap(k).acceleration[h + c]; });
-      add(per("/loads/" + name, "hinge_torque"), numbered("axis", nh), Mo,
-          [&, j](auto k, auto c) { return snap(k).hingeTorques[j][c]; });
+      b.add(per("/states/" + name, "hinge_angles"), numbered("axis", nh), "rad",
+            [h](auto& y, auto&, auto c) { return y[h + 1 + c]; });
+      b.add(per("/states/" + name, "hinge_rates"), numbered("axis", nh), "rad/" + T,
+            [nq, h](auto& y, auto&, auto c) { return y[nq + h + c]; });
+      b.add(per("/accelerations/" + name, "hinge"), numbered("axis", nh), "rad/" + T + "^2",
+            [h](auto&, auto& s, auto c) { return s.acceleration[h + c]; });
+      b.add(per("/loads/" + name, "hinge_torque"), numbered("axis", nh), Mo,
+            [j](auto&, auto& s, auto c) { return s.hingeTorques[j][c]; });
     }
     modal(name, sys.modeOffset(j), sys.modeCount(j));
     b.interaction(u, name, j);
     b.sections(u, name, j, sys.cuts(j));
   }
   b.forces(u, sys.forceCount());
-  for (const InternalLoadModel& m : setup.internalLoads) {
-    Eigen::MatrixXd v(nt, m.rows());
-    for (Eigen::Index k = 0; k < nt; ++k) {
-      const Eigen::VectorXd X = generalizedCoordinates(sys, y(k));
-      v.row(k) = internalLoads(m, X, y(k).segment(nq, sys.nu()), snap(k).acceleration,
-                               appliedForces(snap(k)))
-                     .transpose();
-    }
-    add("/internal_loads/" + m.name, numbered("load", m.rows()), "",
-        [&](auto k, auto c) { return v(k, c); });
-  }
+  for (const InternalLoadModel& m : setup.internalLoads)
+    b.addRow("/internal_loads/" + m.name, numbered("load", m.rows()), "",
+             [&sys, &m, nq](const Eigen::VectorXd& y, const Snapshot& s, double* row) {
+               Eigen::Map<Eigen::VectorXd>(row, m.rows()) =
+                   internalLoads(m, generalizedCoordinates(sys, y), y.segment(nq, sys.nu()),
+                                 s.acceleration, appliedForces(s));
+             });
   if (setup.loop) b.control(u, *setup.loop);
-  CoupledSystem& mut = const_cast<CoupledSystem&>(sys); // the invariants re-evaluate M
-  Eigen::MatrixXd inv(nt, 7);
-  for (Eigen::Index k = 0; k < nt; ++k) {
-    const CoupledSystem::Invariants i = mut.invariants(y(k).head(sys.stateSize()));
-    inv.row(k) << i.energy, i.linearMomentum.transpose(), i.angularMomentumCm.transpose();
-  }
-  add("/invariants/energy", {"energy"}, F + "*" + L, [&](auto k, auto) { return inv(k, 0); });
-  add("/invariants/linear_momentum", xyz, u.mass + "*" + L + "/" + T,
-      [&](auto k, auto c) { return inv(k, 1 + c); });
-  add("/invariants/angular_momentum_cm", xyz, u.mass + "*" + L + "^2/" + T,
-      [&](auto k, auto c) { return inv(k, 4 + c); });
-  return b.finish();
+  // The invariants re-evaluate M: once per output, by the energy's row (evaluated first), for
+  // the momenta after it.
+  auto inv = std::make_shared<CoupledSystem::Invariants>();
+  CoupledSystem& mut = const_cast<CoupledSystem&>(sys);
+  b.addRow("/invariants/energy", {"energy"}, F + "*" + L,
+           [&mut, inv](const Eigen::VectorXd& y, const Snapshot&, double* row) {
+             *inv = mut.invariants(y.head(mut.stateSize()));
+             row[0] = inv->energy;
+           });
+  b.addRow("/invariants/linear_momentum", xyz, u.mass + "*" + L + "/" + T,
+           [inv](const Eigen::VectorXd&, const Snapshot&, double* row) {
+             Eigen::Vector3d::Map(row) = inv->linearMomentum;
+           });
+  b.addRow("/invariants/angular_momentum_cm", xyz, u.mass + "*" + L + "^2/" + T,
+           [inv](const Eigen::VectorXd&, const Snapshot&, double* row) {
+             Eigen::Vector3d::Map(row) = inv->angularMomentumCm;
+           });
+  return std::move(b.out);
 }
 
-void writeSimulationResults(const std::filesystem::path& file, const Scenario& scenario,
-                            const SimulationSetup& setup, const SimulationResult& r,
-                            const SimulateRunInfo& info) {
-  if (r.status != SimulationStatus::Success)
-    throw std::invalid_argument("not writing the results of a failed run: " + r.message);
-  const std::vector<SeriesTable> series = simulationSeries(setup, r);
-  ResultsWriter w(file.string());
-  w.dataset("/time", r.time, {r.time.size()}, setup.units.time);
-  for (const SeriesTable& s : series) {
-    std::vector<double> v(static_cast<std::size_t>(s.values.size()));
-    for (Eigen::Index k = 0; k < s.values.rows(); ++k)
-      for (Eigen::Index c = 0; c < s.values.cols(); ++c)
-        v[static_cast<std::size_t>(k * s.values.cols() + c)] = s.values(k, c);
-    w.dataset(
-        s.path, v,
-        {static_cast<std::uint64_t>(s.values.rows()), static_cast<std::uint64_t>(s.values.cols())},
-        s.units);
-    w.attribute(s.path, "columns", joined(s.columns, " "));
-  }
-  if (!r.events.empty()) { // not a series: one row per located switching event
-    std::vector<double> v;
-    for (const SimulationEvent& e : r.events)
-      v.insert(v.end(),
-               {e.time, static_cast<double>(e.function), static_cast<double>(e.direction)});
-    w.dataset("/control/events", v, {r.events.size(), 3}, setup.units.time);
-    w.attribute("/control/events", "columns", std::string("time function direction"));
-    if (setup.loop) { // what each function index is: "<system>.<k>", space-separated
-      std::vector<std::string> names;
-      for (int i = 0; i < setup.loop->eventCount(); ++i) names.push_back(setup.loop->eventName(i));
-      w.attribute("/control/events", "functions", joined(names, " "));
+std::vector<SeriesTable> simulationSeries(const SimulationSetup& setup, const SimulationResult& r) {
+  std::vector<SeriesTable> out;
+  const std::vector<SeriesDefinition> defs = simulationSeriesDefinitions(setup);
+  for (const SeriesDefinition& d : defs)
+    out.push_back({d.path, d.columns, d.units,
+                   Eigen::MatrixXd(static_cast<Eigen::Index>(r.time.size()),
+                                   static_cast<Eigen::Index>(d.columns.size()))});
+  Eigen::VectorXd row;
+  for (std::size_t k = 0; k < r.time.size(); ++k)
+    for (std::size_t i = 0; i < defs.size(); ++i) {
+      row.resize(out[i].values.cols());
+      defs[i].row(r.states[k], r.snapshots[k], row.data());
+      out[i].values.row(static_cast<Eigen::Index>(k)) = row.transpose();
     }
+  for (const SeriesTable& s : out)
+    if (!s.values.allFinite())
+      throw std::invalid_argument(s.path + ": non-finite values (not written)");
+  return out;
+}
+
+namespace {
+
+/// The results file's `status` for a run's.
+const char* statusName(SimulationStatus s) {
+  if (s == SimulationStatus::Success) return "complete";
+  return s == SimulationStatus::Interrupted ? "interrupted" : "failed";
+}
+
+} // namespace
+
+struct SimulationResultsFile::Impl {
+  const SimulationSetup& setup;
+  ResultsWriter w;
+  std::vector<SeriesDefinition> defs;
+  std::size_t timeId = 0;
+  std::vector<std::size_t> ids;              // each series' growing dataset
+  std::vector<std::vector<double>> buffered; // each series' rows not yet written
+  std::vector<double> times;                 // their times
+  std::vector<double> row;                   // work
+  std::size_t written = 0;
+
+  Impl(const std::filesystem::path& file, const SimulationSetup& s)
+      : setup(s), w(file.string(), file), defs(simulationSeriesDefinitions(s)) {}
+
+  void flushRows() {
+    w.appendRows(timeId, times.data(), times.size());
+    for (std::size_t i = 0; i < defs.size(); ++i) {
+      w.appendRows(ids[i], buffered[i].data(), times.size());
+      buffered[i].clear();
+    }
+    written += times.size();
+    times.clear();
+    w.flush();
   }
+};
+
+SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
+                                             const Scenario& scenario, const SimulationSetup& setup,
+                                             const SimulateRunInfo& info)
+    : impl_(std::make_unique<Impl>(file, setup)) {
+  ResultsWriter& w = impl_->w;
+  const SimulationOptions& o = setup.options;
+  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+  const auto chunk =
+      static_cast<std::size_t>(std::clamp(o.duration / dt + 2.0, 1.0, double(kFlushRows)));
+  impl_->timeId = w.growingDataset("/time", 0, chunk, setup.units.time);
+  for (const SeriesDefinition& d : impl_->defs) {
+    impl_->ids.push_back(w.growingDataset(d.path, d.columns.size(), chunk, d.units));
+    w.attribute(d.path, "columns", joined(d.columns, " "));
+  }
+  impl_->buffered.resize(impl_->defs.size());
   w.attribute("/", "format", std::string("flexdyn-results"));
   w.attribute("/", "kind", std::string("simulate"));
   w.attribute("/", "schema_version", std::int64_t{1});
+  w.attribute("/", "status", std::string("running"));
   w.attribute("/", "tool_version", info.toolVersion);
   w.attribute("/", "command", info.command);
   w.attribute("/", "scenario", scenario.text);
@@ -323,25 +356,87 @@ void writeSimulationResults(const std::filesystem::path& file, const Scenario& s
     a << axis.x() << " " << axis.y() << " " << axis.z();
     w.attribute("/", "spin_axis", a.str()); // unit, station axes
   }
-  w.attribute("/", "integrator", std::string(toString(setup.options.integrator)));
-  w.attribute("/", "rtol", setup.options.rtol);
-  w.attribute("/", "atol", setup.options.atol);
-  if (fixedStep(setup.options.integrator))
-    w.attribute("/", "step", setup.options.step); // as given: shortened to fill print intervals
-  if (setup.options.integrator == IntegratorKind::GeneralizedAlpha)
-    w.attribute("/", "rho_infinity", setup.options.rhoInfinity);
-  w.attribute("/", "steps", static_cast<std::int64_t>(r.steps));
-  w.attribute("/", "restarts", static_cast<std::int64_t>(r.restarts));
-  w.attribute("/", "rhs_evaluations", static_cast<std::int64_t>(r.rhsEvaluations));
+  w.attribute("/", "integrator", std::string(toString(o.integrator)));
+  w.attribute("/", "rtol", o.rtol);
+  w.attribute("/", "atol", o.atol);
+  if (fixedStep(o.integrator))
+    w.attribute("/", "step", o.step); // as given: shortened to fill print intervals
+  if (o.integrator == IntegratorKind::GeneralizedAlpha)
+    w.attribute("/", "rho_infinity", o.rhoInfinity);
   w.attribute("/", "forces", joined(setup.forceLabels, "; "));
   w.attribute("/", "load_axes",
               std::string("interface loads: station axes, moment about the "
                           "interface point, load of the appendage on the "
                           "station; sections: appendage axes, about the cut"));
-  w.save(file);
+  w.flush(); // a valid file, "running", from the start
 }
 
-void writeSimulationCsv(const std::filesystem::path& dir, const SimulationResult& r,
+SimulationResultsFile::~SimulationResultsFile() = default;
+
+std::size_t SimulationResultsFile::rows() const {
+  return impl_->written + impl_->times.size();
+}
+
+std::string SimulationResultsFile::append(double t, const Eigen::VectorXd& y, const Snapshot& s) {
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < m.defs.size(); ++i) {
+    const SeriesDefinition& d = m.defs[i];
+    m.row.resize(d.columns.size());
+    d.row(y, s, m.row.data());
+    for (std::size_t c = 0; c < m.row.size(); ++c)
+      if (!std::isfinite(m.row[c])) {
+        for (std::size_t k = 0; k < i; ++k) // this output is not kept
+          m.buffered[k].resize(m.buffered[k].size() - m.defs[k].columns.size());
+        return d.path + " (" + d.columns[c] + ") is not finite";
+      }
+    m.buffered[i].insert(m.buffered[i].end(), m.row.begin(), m.row.end());
+  }
+  m.times.push_back(t);
+  if (m.times.size() >= kFlushRows) m.flushRows();
+  return "";
+}
+
+void SimulationResultsFile::finish(const SimulationResult& r) {
+  Impl& m = *impl_;
+  ResultsWriter& w = m.w;
+  m.flushRows();
+  if (!r.events.empty()) { // not a series: one row per located switching event
+    std::vector<double> v;
+    for (const SimulationEvent& e : r.events)
+      v.insert(v.end(),
+               {e.time, static_cast<double>(e.function), static_cast<double>(e.direction)});
+    w.dataset("/control/events", v, {r.events.size(), 3}, m.setup.units.time);
+    w.attribute("/control/events", "columns", std::string("time function direction"));
+    if (m.setup.loop) { // what each function index is: "<system>.<k>", space-separated
+      std::vector<std::string> names;
+      for (int i = 0; i < m.setup.loop->eventCount(); ++i)
+        names.push_back(m.setup.loop->eventName(i));
+      w.attribute("/control/events", "functions", joined(names, " "));
+    }
+  }
+  w.attribute("/", "steps", static_cast<std::int64_t>(r.steps));
+  w.attribute("/", "restarts", static_cast<std::int64_t>(r.restarts));
+  w.attribute("/", "rhs_evaluations", static_cast<std::int64_t>(r.rhsEvaluations));
+  if (r.status != SimulationStatus::Success) {
+    w.attribute("/", "status_message", r.message);
+    w.attribute("/", "failure_time", r.failureTime);
+  }
+  w.attribute("/", "status", std::string(statusName(r.status)));
+  w.close();
+}
+
+void writeSimulationResults(const std::filesystem::path& file, const Scenario& scenario,
+                            const SimulationSetup& setup, const SimulationResult& r,
+                            const SimulateRunInfo& info) {
+  SimulationResultsFile f(file, scenario, setup, info);
+  for (std::size_t k = 0; k < r.time.size(); ++k) {
+    const std::string why = f.append(r.time[k], r.states[k], r.snapshots[k]);
+    if (!why.empty()) throw std::invalid_argument(why + " at t = " + std::to_string(r.time[k]));
+  }
+  f.finish(r);
+}
+
+void writeSimulationCsv(const std::filesystem::path& dir, const std::vector<double>& time,
                         const std::vector<SeriesTable>& series) {
   std::filesystem::create_directories(dir);
   for (const SeriesTable& s : series) {
@@ -356,7 +451,7 @@ void writeSimulationCsv(const std::filesystem::path& dir, const SimulationResult
     for (const std::string& c : s.columns) out << ',' << c;
     out << '\n';
     for (Eigen::Index k = 0; k < s.values.rows(); ++k) {
-      out << r.time[static_cast<std::size_t>(k)];
+      out << time[static_cast<std::size_t>(k)];
       for (Eigen::Index c = 0; c < s.values.cols(); ++c) out << ',' << s.values(k, c);
       out << '\n';
     }

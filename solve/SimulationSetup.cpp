@@ -423,6 +423,32 @@ SimulationSetup buildSpinning(const Scenario& s) {
 
 } // namespace
 
+/// y[i] of the zero-G state [q; u; the controllers' x] by name, for failure messages: q is
+/// [R_o, quaternion, then one per speed after the six rigid ones], u the speeds.
+std::string coordinateName(const CoupledSystem& sys, Eigen::Index i) {
+  static const char* const xyz[] = {"x", "y", "z"};
+  static const char* const wxyz[] = {"w", "x", "y", "z"};
+  if (i >= sys.stateSize()) return "control state " + std::to_string(i - sys.stateSize() + 1);
+  const bool rate = i >= sys.nq();
+  Eigen::Index s = rate ? i - sys.nq() : i;
+  if (!rate && s < 3) return std::string("position ") + xyz[s];
+  if (!rate && s < 7) return std::string("attitude quaternion ") + wxyz[s - 3];
+  if (rate && s < 6) return std::string(s < 3 ? "velocity " : "body rate ") + xyz[s % 3];
+  if (!rate) --s; // the coordinate of speed s
+  const std::string suffix = rate ? " rate" : "";
+  const auto within = [s](Eigen::Index from, Eigen::Index n) { return s >= from && s < from + n; };
+  if (within(6, sys.stationModeCount()))
+    return sys.stationName() + " mode " + std::to_string(s - 5) + suffix;
+  for (std::size_t j = 0; j < sys.appendageCount(); ++j) {
+    if (within(sys.hingeOffset(j), sys.hingeCount(j)))
+      return sys.appendageName(j) + " hinge axis " + std::to_string(s - sys.hingeOffset(j) + 1) +
+             suffix;
+    if (within(sys.modeOffset(j), sys.modeCount(j)))
+      return sys.appendageName(j) + " mode " + std::to_string(s - sys.modeOffset(j) + 1) + suffix;
+  }
+  return "y[" + std::to_string(i) + "]";
+}
+
 SimulationSetup buildSimulation(const Scenario& s) {
   if (!s.simulation.present)
     throw ScenarioError({s.file.string(), 1, 1}, "simulation",
@@ -477,6 +503,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
     throw ScenarioError(s.station.at, "station", e.what());
   }
   CoupledSystem& sys = *out.system;
+  out.options.stateName = [&sys](Eigen::Index i) { return coordinateName(sys, i); };
 
   // Initial conditions.
   const InitialSpec& ic = s.initial;

@@ -21,16 +21,6 @@ std::string row(const std::string& label, const Eigen::VectorXd& v) {
   return s + "\n";
 }
 
-/// Every output time that is a multiple of `interval` (within half an output interval), and
-/// t = 0.
-bool listed(const SimulationResult& r, std::size_t k, double interval) {
-  if (k == 0) return true;
-  if (!(interval > 0)) return false;
-  const double dt = r.time.size() > 1 ? r.time[1] - r.time[0] : 1.0;
-  const double t = r.time[k];
-  return std::abs(t - interval * std::round(t / interval)) <= 0.5 * dt;
-}
-
 /// The block's head and the station's attitude (y = [R_o, quaternion, ...]).
 void attitudeRows(std::ostream& out, const synth::Units& u, double t, const Eigen::VectorXd& y) {
   const double deg = 180.0 / M_PI;
@@ -85,7 +75,7 @@ void writeSpinningListing(std::ostream& out, const SimulationSetup& setup,
   const synth::Units& u = setup.units;
   const double deg = 180.0 / M_PI;
   for (std::size_t k = 0; k < r.time.size(); ++k) {
-    if (!listed(r, k, interval)) continue;
+    if (!summaryListed(setup.options, r.time[k], interval)) continue;
     const Eigen::VectorXd& y = r.states[k];
     const Snapshot& s = r.snapshots[k];
     attitudeRows(out, u, r.time[k], y);
@@ -117,6 +107,13 @@ void writeSpinningListing(std::ostream& out, const SimulationSetup& setup,
 
 } // namespace
 
+bool summaryListed(const SimulationOptions& o, double t, double interval) {
+  if (t == 0) return true;
+  if (!(interval > 0)) return false;
+  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+  return std::abs(t - interval * std::round(t / interval)) <= 0.5 * dt;
+}
+
 void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const SimulationResult& r,
                          double interval) {
   if (setup.spinning) {
@@ -128,7 +125,7 @@ void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const 
   const double deg = 180.0 / M_PI;
   const Eigen::Index nq = sys.nq();
   for (std::size_t k = 0; k < r.time.size(); ++k) {
-    if (!listed(r, k, interval)) continue;
+    if (!summaryListed(setup.options, r.time[k], interval)) continue;
     const Eigen::VectorXd& y = r.states[k];
     const Snapshot& s = r.snapshots[k];
     attitudeRows(out, u, r.time[k], y);

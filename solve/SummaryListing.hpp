@@ -16,8 +16,11 @@
 
 namespace flexdyn::solve {
 
-/// Writes a block for every output time that is a multiple of `interval` (within half an
-/// output interval), and always for t = 0.
+/// Whether the listing has a block at output time t: t = 0, and every multiple of `interval`
+/// (within half an output interval).
+bool summaryListed(const SimulationOptions& o, double t, double interval);
+
+/// Writes a block for every output of r that summaryListed says (r may hold only those).
 void writeSummaryListing(std::ostream& out, const SimulationSetup& setup, const SimulationResult& r,
                          double interval);
 

@@ -173,6 +173,32 @@ TEST_F(SimulateCommand, GeneralizedAlphaRunConvergesToTheAdamsRunAndRecordsRhoIn
             flexdyn::test::column(flexdyn::solve::ResultsReader(dir_ / "nm.h5"), path, 1));
 }
 
+// A load that drives the response to overflow: CVODE stops at its smallest step (it crawled for
+// minutes at steps of 1e-157 s before), the failure time and the cause named in one line; the
+// results up to then are kept, marked status = "failed" with the message and the time.
+TEST_F(SimulateCommand, ARunThatFailsKeepsWhatItHasMarkedFailed) {
+  const fs::path scenario = variant("huge.toml", "",
+                                    "\n[[force]]\npoint = [0.0, 0.0, 0.0]\n"
+                                    "force = [0.0, 1e300, 0.0]\n");
+  const Result r = runFlexdyn("simulate " + scenario.string() + " --out huge.h5", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(std::regex_search(
+      r.err, std::regex("^flexdyn: error: .*huge.toml: simulation failed at t = .*the smallest "
+                        "step allowed.*the results up to then are in huge.h5 \\(status = "
+                        "failed\\)")))
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  const flexdyn::solve::ResultsReader kept(dir_ / "huge.h5");
+  EXPECT_EQ(kept.status(), "failed");
+  EXPECT_NE(kept.incompleteWarning().find("simulation failed at t = "), std::string::npos);
+  EXPECT_LT(kept.time().back(), 2.0);
+  EXPECT_EQ(kept.read("/states/position").dims[0], kept.time().size());
+  const Result peaks = runFlexdyn("peaks huge.h5", dir_); // readable, with a warning
+  EXPECT_EQ(peaks.status, 0) << peaks.err;
+  EXPECT_NE(peaks.err.find("warning: huge.h5: status failed"), std::string::npos) << peaks.err;
+  flexdyn::test::expectNoTemporaries(dir_);
+}
+
 TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
   expectFailure(variant("nodb.toml", "\"table1_table3_cantilever.h5\"", "\"missing.h5\"").string(),
                 ".*nodb.toml:2[0-9]:[0-9]+: appendage\\[1\\]\\.database: no such database");
@@ -220,17 +246,10 @@ TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
       variant("ic.toml", "", "\n[initial]\nrate = [0.0, 0.0, 0.1]\n").string(),
       ".*ic.toml:[0-9]+:[0-9]+: initial\\.rate: the station's rigid coordinate rz is not retained");
   // Finite values whose products overflow: the mass matrix (m |r|^2), caught when the coupled
-  // system builds M at rest ...
+  // system builds M at rest (ARunThatFailsKeepsWhatItHasMarkedFailed: a run that overflows).
   expectFailure(
       variant("far.toml", "attach_point = [0.0, 0.0, 0.0]", "attach_point = [0.0, 0.0, -1e300]")
           .string(),
       ".*far.toml:[0-9]+:[0-9]+: station: the system mass matrix is not finite: an attach "
       "point");
-  // ... and a load that drives the response to overflow: CVODE stops at its smallest step (it
-  // crawled for minutes at steps of 1e-157 s before), the failure time and the cause named.
-  expectFailure(variant("huge.toml", "",
-                        "\n[[force]]\npoint = [0.0, 0.0, 0.0]\n"
-                        "force = [0.0, 1e300, 0.0]\n")
-                    .string(),
-                ".*huge.toml: simulation failed at t = .*the smallest step allowed");
 }

@@ -228,6 +228,8 @@ int runPeaks(const std::vector<std::string>& args) {
   if (from > to) throw UsageError{"--from " + brief(from) + " is after --to " + brief(to)};
 
   const solve::ResultsReader reader(vm["results"].as<std::string>());
+  if (const std::string w = reader.incompleteWarning(); !w.empty())
+    std::cerr << "warning: " << w << "\n";
   PeakFinder finder(reader, from, to);
   const std::vector<std::string> paths =
       vm.count("path") ? vm["path"].as<std::vector<std::string>>() : std::vector<std::string>{"/"};

@@ -438,6 +438,8 @@ int runPlot(const std::vector<std::string>& args) {
     return renderFigures(campbell.figures, vm["out"].as<std::string>(), format, gnuplot);
   }
   const solve::ResultsReader reader(vm["results"].as<std::string>());
+  if (const std::string w = reader.incompleteWarning(); !w.empty())
+    std::cerr << "warning: " << w << "\n";
   PlotBuilder b(reader);
   const std::string file = reader.file().string();
   if (what == "loads" || what == "all")

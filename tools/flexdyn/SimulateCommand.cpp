@@ -3,8 +3,10 @@
 // [spin] in the scenario the spinning station (artificial G, solve/ArtificialGravitySystem.hpp);
 // with [control] (or [orbit], [attitude_reference]) the structure in its control loop.
 #include "AtomicOutput.hpp"
+#include "InterruptSignals.hpp"
 #include "Options.hpp"
 
+#include "solve/ResultsReader.hpp"
 #include "solve/Scenario.hpp"
 #include "solve/SimulationResults.hpp"
 #include "solve/SimulationSetup.hpp"
@@ -16,6 +18,27 @@
 #include <iostream>
 
 namespace flexdyn::cli {
+
+namespace {
+
+/// Every series of the results file `h5` as CSV in `dir`, read back one at a time.
+void writeCsv(const std::filesystem::path& dir, const std::filesystem::path& h5,
+              const solve::SimulationSetup& setup) {
+  const solve::ResultsReader reader(h5);
+  std::vector<solve::SeriesTable> series;
+  for (const solve::SeriesDefinition& d : solve::simulationSeriesDefinitions(setup)) {
+    const solve::ResultsSeries r = reader.read(d.path);
+    const auto cols = static_cast<Eigen::Index>(d.columns.size());
+    series.push_back(
+        {d.path, d.columns, d.units,
+         Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+             r.values.data(), static_cast<Eigen::Index>(reader.time().size()), cols)});
+    solve::writeSimulationCsv(dir, reader.time(), series);
+    series.clear();
+  }
+}
+
+} // namespace
 
 int runSimulate(const std::vector<std::string>& args) {
   po::options_description desc("options");
@@ -46,31 +69,49 @@ int runSimulate(const std::vector<std::string>& args) {
                    100.0 * fraction, t, setup.units.time.c_str(),
                    std::chrono::duration<double>(now - start).count());
     };
-  const solve::SimulationResult res = solve::simulate(setup);
-  if (res.status != solve::SimulationStatus::Success)
-    throw std::runtime_error(scenario.file.string() + ": " + res.message);
-
+  // Streamed to the temporary as the run goes; an interrupted or failed run keeps what it has.
+  InterruptSignals signals;
+  setup.options.interrupt = signals.flag();
   std::string command = "flexdyn simulate";
   for (const std::string& s : args) command += " " + s;
   const std::string out = vm["out"].as<std::string>();
+  solve::SimulationResult res, listed; // listed: the summary listing's outputs only
   writeAtomically(out, [&](const std::filesystem::path& tmp) {
-    solve::writeSimulationResults(tmp, scenario, setup, res, {"flexdyn " FLEXDYN_VERSION, command});
+    solve::SimulationResultsFile file(tmp, scenario, setup, {"flexdyn " FLEXDYN_VERSION, command});
+    setup.options.output = [&](double t, const Eigen::VectorXd& y, const solve::Snapshot& s) {
+      std::string why = file.append(t, y, s);
+      if (why.empty() && setup.summaryInterval > 0 &&
+          solve::summaryListed(setup.options, t, setup.summaryInterval)) {
+        listed.time.push_back(t);
+        listed.states.push_back(y);
+        listed.snapshots.push_back(s);
+      }
+      return why;
+    };
+    res = solve::simulate(setup);
+    file.finish(res);
   });
-  if (vm.count("csv"))
-    solve::writeSimulationCsv(vm["csv"].as<std::string>(), res,
-                              solve::simulationSeries(setup, res));
+  if (vm.count("csv")) writeCsv(vm["csv"].as<std::string>(), out, setup);
   if (setup.summaryInterval > 0) {
     if (vm.count("listing")) {
       const std::string path = vm["listing"].as<std::string>();
       writeAtomically(path, [&](const std::filesystem::path& tmp) {
         std::ofstream f(tmp);
-        solve::writeSummaryListing(f, setup, res, setup.summaryInterval);
+        solve::writeSummaryListing(f, setup, listed, setup.summaryInterval);
         if (!f) throw std::runtime_error(path + ": cannot write the listing");
       });
     } else {
-      solve::writeSummaryListing(std::cout, setup, res, setup.summaryInterval);
+      solve::writeSummaryListing(std::cout, setup, listed, setup.summaryInterval);
     }
   }
+  if (res.status == solve::SimulationStatus::Interrupted) {
+    std::fprintf(stderr, "flexdyn simulate: %s; wrote %s (status = interrupted)\n",
+                 res.message.c_str(), out.c_str());
+    return signals.exitCode();
+  }
+  if (res.status != solve::SimulationStatus::Success)
+    throw std::runtime_error(scenario.file.string() + ": " + res.message + "; the results up to " +
+                             "then are in " + out + " (status = failed)");
   if (!quiet)
     std::fprintf(stderr,
                  "flexdyn simulate: %g %s simulated in %.3f s wall (%.0fx real time), %ld steps, "

@@ -8,7 +8,8 @@ Each case mutates one or two fields (numbers to 0, negative, huge, NaN; strings 
 odd values; duplicated, deleted or truncated lines), runs `flexdyn modes` or `transient` (decks)
 or `flexdyn simulate` (scenarios), and reports:
   CRASH   a signal or an exit code other than 0, 1, 2 (or "terminate called", "Assertion")
-  LEFT    a failed run that left its output file behind
+  LEFT    a failed run that left its output file behind (a results file that a failed or
+          interrupted simulation keeps, marked status = "failed", is not one)
   VAGUE   a failed run whose message names no file
   NAN     a successful run that printed nan
 A clean run ends with "0 problems". Refused inputs and every case with a problem are kept in
@@ -25,6 +26,17 @@ TOML_OTHER = ['""', '"x"', '[]', '[0]', '[[0.0,0.0,0.0]]', 'true', '{}', '"step:
 NUM = re.compile(r'[-+]?\d*\.\d*([EeDd][-+]?\d+)?')
 
 
+def kept_partial(path):
+    """Whether `path` is a results file whose run failed and kept what it had."""
+    try:
+        import h5py
+        with h5py.File(path, 'r') as f:
+            status = f.attrs.get('status', b'')
+        return (status.decode() if isinstance(status, bytes) else status) == 'failed'
+    except Exception:
+        return False
+
+
 def run(cmd, cwd, out):
     """The problems of one run (a list, empty when clean) and its exit code."""
     if os.path.exists(out):
@@ -38,7 +50,7 @@ def run(cmd, cwd, out):
     if r.returncode < 0 or r.returncode > 2 or aborted:
         problems.append('CRASH rc=%d %s' % (r.returncode, r.stderr.strip()[-300:]))
     elif r.returncode != 0:
-        if os.path.exists(out):
+        if os.path.exists(out) and not kept_partial(out):
             problems.append('LEFT ' + out)
         if not re.search(r'\.(bdf|toml|h5|csv)\b', r.stderr) and r.returncode == 1:
             problems.append('VAGUE ' + r.stderr.strip()[-200:])
