@@ -39,8 +39,8 @@ Worst normalizationError(const ComponentModes& c, const Eigen::VectorXd& g) {
     double e = massError;
     if (how == "max") {
       Eigen::Index k = 0;
-      c.shapes.col(i).cwiseAbs().maxCoeff(&k);
-      e = std::abs(c.shapes(k, i) - 1);
+      if (c.shapes.rows() > 0) c.shapes.col(i).cwiseAbs().maxCoeff(&k);
+      e = c.shapes.rows() > 0 ? std::abs(c.shapes(k, i) - 1) : 1; // no entry can be 1
     } else if (unitRow >= 0) {
       e = std::min(std::abs(c.shapes(unitRow, i) - 1), massError);
     }

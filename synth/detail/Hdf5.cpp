@@ -487,7 +487,14 @@ ChecksumSurvey verifyChecksums(const Object& group) {
     } catch (const std::exception&) {
       fail<FormatError>(dset.at, "is too large to read into memory");
     }
-    if (!bytes.empty()) readWhole(dset, native.get(), bytes.data());
+    if (bytes.empty()) continue;
+    readWhole(dset, native.get(), bytes.data());
+    if (check(H5Tdetect_class(native.get(), H5T_VLEN), dset.at, "cannot inspect the type") > 0 ||
+        check(H5Tis_variable_str(native.get()), dset.at, "cannot inspect the type") > 0) {
+      Handle space(check(H5Dget_space(dset.id()), dset.at, "cannot get the dataspace"), H5Sclose);
+      check(H5Dvlen_reclaim(native.get(), space.get(), H5P_DEFAULT, bytes.data()), dset.at,
+            "cannot free variable-length data");
+    }
   }
   return survey;
 }
