@@ -74,6 +74,13 @@ void requirePositive(double v, const char* what, std::string_view term) {
                             " must be positive");
 }
 
+/// Shortest text that reads back as exactly v.
+std::string format(double v) {
+  std::array<char, 32> buf{};
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), ec == std::errc() ? end : buf.data());
+}
+
 void validate(const ForceTerm& term) {
   std::visit(
       [](const auto& t) {
@@ -94,6 +101,11 @@ void validate(const ForceTerm& term) {
             if (i > 0 && !(t.time[i] > t.time[i - 1]))
               throw ForceHistoryError("force history: table times must increase strictly");
           }
+          // Interpolation divides by differences of times: their span must be a number too.
+          if (!std::isfinite(t.time.back() - t.time.front()))
+            throw ForceHistoryError("force history: " + t.source + ": table times " +
+                                    format(t.time.front()) + " to " + format(t.time.back()) +
+                                    " span more than the largest number");
         } else {
           const double mag = [&] {
             if constexpr (std::is_same_v<T, TrianglePulse>)
@@ -108,13 +120,6 @@ void validate(const ForceTerm& term) {
         }
       },
       term);
-}
-
-/// Shortest text that reads back as exactly v.
-std::string format(double v) {
-  std::array<char, 32> buf{};
-  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), ec == std::errc() ? end : buf.data());
 }
 
 ForceTerm parseTerm(std::string_view text, const std::filesystem::path& baseDir) {

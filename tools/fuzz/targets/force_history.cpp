@@ -17,9 +17,13 @@ using flexdyn::solve::ForceHistory;
 
 constexpr size_t kMaxInput = 16 * 1024;
 
-/// The breakpoints, the points halfway between them and beyond each end, and a few fixed times.
+/// The breakpoints and table knots, the points halfway between them and just either side, and a
+/// few fixed times.
 std::vector<double> sampleTimes(const ForceHistory& h) {
   std::vector<double> t = h.breakpoints();
+  for (const flexdyn::solve::ForceTerm& term : h.terms())
+    if (const auto* table = std::get_if<flexdyn::solve::TabulatedForce>(&term))
+      for (double knot : table->time) t.push_back(table->start + knot);
   const size_t n = t.size();
   for (size_t i = 0; i + 1 < n; ++i) t.push_back(t[i] + 0.5 * (t[i + 1] - t[i]));
   for (size_t i = 0; i < n; ++i)

@@ -1,0 +1,39 @@
+// Inputs the fuzz targets of tools/fuzz found (tools/fuzz/README.md "Figures"), each refused
+// with a typed error that names what is wrong.
+#include "solve/ForceHistory.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using flexdyn::solve::ForceHistory;
+using flexdyn::solve::ForceHistoryError;
+
+namespace {
+
+fs::path writeFile(const std::string& name, const std::string& text) {
+  const fs::path p =
+      fs::temp_directory_path() / ("flexdyn-fuzzreg-" + std::to_string(::getpid()) + "-" + name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+} // namespace
+
+// force_history: finite, increasing times whose span overflows made the interpolation weight
+// inf/inf, a NaN force just below 1e308.
+TEST(FuzzRegression, ForceTableWhoseTimeSpanOverflowsIsRefused) {
+  const fs::path csv = writeFile("span.csv", "-1e308,0\n1e308,1\n1.5e308,0\n");
+  try {
+    ForceHistory::parse("csv:" + csv.string());
+    ADD_FAILURE() << "no error";
+  } catch (const ForceHistoryError& e) {
+    EXPECT_NE(std::string(e.what()).find(csv.string() + ": table times -1e+308 to 1.5e+308 span "
+                                                        "more than the largest number"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(csv);
+}
