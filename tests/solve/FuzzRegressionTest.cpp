@@ -11,21 +11,12 @@ namespace fs = std::filesystem;
 using flexdyn::solve::ForceHistory;
 using flexdyn::solve::ForceHistoryError;
 
-namespace {
-
-fs::path writeFile(const std::string& name, const std::string& text) {
-  const fs::path p =
-      fs::temp_directory_path() / ("flexdyn-fuzzreg-" + std::to_string(::getpid()) + "-" + name);
-  std::ofstream(p) << text;
-  return p;
-}
-
-} // namespace
-
 // force_history: finite, increasing times whose span overflows made the interpolation weight
 // inf/inf, a NaN force just below 1e308.
 TEST(FuzzRegression, ForceTableWhoseTimeSpanOverflowsIsRefused) {
-  const fs::path csv = writeFile("span.csv", "-1e308,0\n1e308,1\n1.5e308,0\n");
+  const fs::path csv =
+      fs::temp_directory_path() / ("flexdyn-fuzz-span-" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(csv) << "-1e308,0\n1e308,1\n1.5e308,0\n";
   try {
     ForceHistory::parse("csv:" + csv.string());
     ADD_FAILURE() << "no error";
