@@ -5,19 +5,21 @@
 #
 #   tools/fuzz/run.sh [SECONDS_PER_TARGET] [libFuzzer flags...]   e.g. run.sh 600 -runs=1000000
 #
-# FUZZ_BUILD (default build-fuzz) is the build directory. The corpus each run grows is kept in
-# FUZZ_BUILD/fuzz/corpus/<target>, findings in FUZZ_BUILD/fuzz/findings, logs in FUZZ_BUILD/fuzz/logs.
+# FUZZ_BUILD (default build-fuzz) is the build directory; FUZZ_OPT (default "-O1
+# -gline-tables-only") the optimisation, -O0 compiles in about half the time and runs slower.
+# The corpus each run grows is kept in FUZZ_BUILD/fuzz/corpus/<target>, findings in
+# FUZZ_BUILD/fuzz/findings, logs in FUZZ_BUILD/fuzz/logs.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-60}
 shift || true
 build=${FUZZ_BUILD:-$root/build-fuzz}
 work=$build/fuzz
+opt=${FUZZ_OPT:--O1 -gline-tables-only}
 
 cmake -S "$root" -B "$build" -DFLEXDYN_FUZZ=ON -DFLEXDYN_WITH_SLEPC=OFF \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" >/dev/null
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="$opt" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt" >/dev/null
 cmake --build "$build" -j2 --target fuzz
 rm -rf "$work/seeds"
 "$root/tools/fuzz/make_corpus.sh" "$work/seeds"
