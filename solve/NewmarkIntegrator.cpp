@@ -85,6 +85,59 @@ EvaluationStatus NewmarkIntegrator::start(double t, const Eigen::VectorXd& y) {
   return st;
 }
 
+namespace {
+
+/// Appends a vector's or a matrix's values to `out`, or reads them back from `at`.
+template <class Dense> void put(std::vector<double>& out, const Dense& a) {
+  out.insert(out.end(), a.data(), a.data() + a.size());
+}
+template <class Dense> const double* take(const double* at, Dense& a) {
+  std::copy(at, at + a.size(), a.data());
+  return at + a.size();
+}
+
+} // namespace
+
+std::vector<double> NewmarkIntegrator::save() const {
+  if (nx_ > 0) throw std::invalid_argument("Newmark: a run with control systems is not saved");
+  std::vector<double> s{t_,
+                        h_,
+                        hMatrix_,
+                        matrixValid_ ? 1.0 : 0.0,
+                        static_cast<double>(stats_.steps),
+                        static_cast<double>(stats_.evaluations),
+                        static_cast<double>(stats_.iterations),
+                        static_cast<double>(stats_.matrixUpdates)};
+  put(s, y_);
+  put(s, yd_);
+  put(s, acc_);
+  put(s, P_);
+  put(s, SK_);
+  return s;
+}
+
+void NewmarkIntegrator::restore(const std::vector<double>& saved) {
+  const auto n = static_cast<std::size_t>(y_.size()), nu = static_cast<std::size_t>(nu_);
+  if (nx_ > 0 || saved.size() != 8 + 2 * n + nu + 2 * nu * nu)
+    throw std::invalid_argument("Newmark: the saved state does not fit this system (" +
+                                std::to_string(saved.size()) + " values)");
+  t_ = saved[0];
+  h_ = saved[1];
+  hMatrix_ = saved[2];
+  matrixValid_ = saved[3] != 0.0;
+  stats_.steps = static_cast<long>(saved[4]);
+  stats_.evaluations = static_cast<long>(saved[5]);
+  stats_.iterations = static_cast<long>(saved[6]);
+  stats_.matrixUpdates = static_cast<long>(saved[7]);
+  const double* at = saved.data() + 8;
+  at = take(at, y_);
+  at = take(at, yd_);
+  at = take(at, acc_);
+  at = take(at, P_);
+  take(at, SK_);
+  sys_.freezeMass(false);
+}
+
 void NewmarkIntegrator::positions() {
   // q_n+1 = q_n + h u_n + h^2 (1/2 - beta) a_n + h^2 beta a_n+1 with a_n+1 from u (Newmark's
   // gamma relation): the increment is p0 + (h beta / gamma) u (trapezoidal: h/2 (u_n + u)).

@@ -46,6 +46,7 @@
 
 #include <Eigen/Dense>
 #include <optional>
+#include <vector>
 
 namespace flexdyn::solve {
 
@@ -80,6 +81,13 @@ public:
   /// Whole steps of at most maxStep to tEnd, the last ending exactly there (with the jump, if
   /// any). Stops at the first step that fails.
   StepStatus advance(double tEnd, double maxStep, std::optional<double> jump = std::nullopt);
+
+  /// Everything the next steps depend on (time, state and its derivative, a_n, the Newton
+  /// matrix, the statistics), for restore() to continue bit for bit. Not with a control loop.
+  std::vector<double> save() const;
+  /// Continues from save()'s values; std::invalid_argument if they do not fit this integrator.
+  /// A held mass matrix (massUpdateSteps) is refreshed at the next step.
+  void restore(const std::vector<double>& saved);
 
   /// Remembers the present state; rewind() returns to it (no heap allocation).
   void mark();

@@ -45,11 +45,17 @@ std::string ResultUnits::energy() const {
   return units.force + "*" + units.length;
 }
 
-/// A new file on disk (truncating one of the name), for streaming.
-h5::Object createOnDisk(const std::string& label, const std::filesystem::path& path) {
+namespace {
+
+/// A new file on disk (truncating one of the name), or with `append` the existing one opened for
+/// writing, for streaming.
+h5::Object openOnDisk(const std::string& label, const std::filesystem::path& path, bool append) {
   const h5::Where at{label, "/"};
-  return {h5::Handle(h5::check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), at,
-                               "cannot create the file " + path.string()),
+  const hid_t id = append ? H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT)
+                          : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  return {h5::Handle(h5::check(id, at,
+                               std::string("cannot ") + (append ? "open" : "create") +
+                                   " the file " + path.string()),
                      H5Fclose),
           at};
 }
@@ -61,6 +67,8 @@ struct Growing {
   hsize_t rows = 0;
 };
 
+} // namespace
+
 struct ResultsWriter::Impl {
   h5::QuietErrors quiet; // failures are thrown with the error stack, not printed
   std::string label;
@@ -70,15 +78,18 @@ struct ResultsWriter::Impl {
   std::vector<Growing> growing;
 
   explicit Impl(const std::string& l) : label(l), file(h5::createInMemoryFile(l)) {}
-  Impl(const std::string& l, const std::filesystem::path& path)
-      : label(l), onDisk(true), file(createOnDisk(l, path)) {}
+  Impl(const std::string& l, const std::filesystem::path& path, bool append)
+      : label(l), onDisk(true), file(openOnDisk(l, path, append)) {}
 
   const h5::Object& group(const std::string& path) {
     if (path == "/") return file;
     if (auto it = groups.find(path); it != groups.end()) return it->second;
     const auto [parentPath, name] = splitPath(path);
     const h5::Object& parent = group(parentPath);
-    return groups.emplace(path, h5::createGroup(parent, name)).first->second;
+    return groups
+        .emplace(path, h5::hasLink(parent, name) ? h5::openChild(parent, name)
+                                                 : h5::createGroup(parent, name))
+        .first->second;
   }
 
   /// The group at `path`, or the dataset (opened for the attribute) when it is one.
@@ -94,8 +105,9 @@ struct ResultsWriter::Impl {
 };
 
 ResultsWriter::ResultsWriter(const std::string& label) : impl_(std::make_unique<Impl>(label)) {}
-ResultsWriter::ResultsWriter(const std::string& label, const std::filesystem::path& file)
-    : impl_(std::make_unique<Impl>(label, file)) {}
+ResultsWriter::ResultsWriter(const std::string& label, const std::filesystem::path& file,
+                             bool append)
+    : impl_(std::make_unique<Impl>(label, file, append)) {}
 ResultsWriter::~ResultsWriter() = default;
 
 namespace {
@@ -166,6 +178,53 @@ void ResultsWriter::appendRows(std::size_t dataset, const double* rows, std::siz
       H5Dwrite(g.dataset.id(), H5T_NATIVE_DOUBLE, memory.get(), file.get(), H5P_DEFAULT, rows), at,
       "cannot write the rows");
   g.rows += n;
+}
+
+std::size_t ResultsWriter::reopenGrowing(const std::string& path, std::size_t rows) {
+  const auto [parentPath, name] = splitPath(path);
+  h5::Object ds = h5::openChild(impl_->group(parentPath), name);
+  const h5::Where at = ds.at;
+  h5::Handle space(h5::check(H5Dget_space(ds.id()), at, "cannot get its space"), H5Sclose);
+  hsize_t dims[2] = {0, 0}, maxDims[2] = {0, 0};
+  const int rank =
+      h5::check(H5Sget_simple_extent_dims(space.get(), dims, maxDims), at, "cannot get its dims");
+  if (rank < 1 || rank > 2 || maxDims[0] != H5S_UNLIMITED || dims[0] < rows)
+    h5::fail(at, "is not a growing dataset of at least " + std::to_string(rows) + " rows");
+  dims[0] = rows;
+  h5::check(H5Dset_extent(ds.id(), dims), at, "cannot cut the dataset");
+  impl_->growing.push_back({std::move(ds), rank == 2 ? static_cast<std::size_t>(dims[1]) : 0,
+                            static_cast<hsize_t>(rows)});
+  return impl_->growing.size() - 1;
+}
+
+void ResultsWriter::overwrite(const std::string& path, const std::vector<double>& data,
+                              const std::vector<std::uint64_t>& dims) {
+  const auto [parentPath, name] = splitPath(path);
+  const h5::Object& parent = impl_->group(parentPath);
+  const std::vector<hsize_t> want = toHsize(dims, data.size(), path);
+  if (h5::hasLink(parent, name)) {
+    const h5::Object ds = h5::openChild(parent, name);
+    h5::Handle space(h5::check(H5Dget_space(ds.id()), ds.at, "cannot get its space"), H5Sclose);
+    std::vector<hsize_t> have(static_cast<std::size_t>(
+        h5::check(H5Sget_simple_extent_ndims(space.get()), ds.at, "cannot get its rank")));
+    H5Sget_simple_extent_dims(space.get(), have.data(), nullptr);
+    if (have == want) {
+      h5::check(H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+                ds.at, "cannot overwrite the dataset");
+      return;
+    }
+    remove(path);
+  }
+  h5::writeDataset(parent, name, data.data(), want);
+}
+
+void ResultsWriter::remove(const std::string& path) {
+  const auto [parentPath, name] = splitPath(path);
+  const h5::Object& parent = impl_->group(parentPath);
+  impl_->groups.erase(path);
+  if (h5::hasLink(parent, name))
+    h5::check(H5Ldelete(parent.id(), name.c_str(), H5P_DEFAULT), {impl_->label, path},
+              "cannot remove it");
 }
 
 std::size_t ResultsWriter::rowCount(std::size_t dataset) const {

@@ -42,8 +42,9 @@ class ResultsWriter {
 public:
   /// In memory; `label` names the file in messages (the final path).
   explicit ResultsWriter(const std::string& label);
-  /// Streaming into `file` on disk (created, or truncated); `label` names it in messages.
-  ResultsWriter(const std::string& label, const std::filesystem::path& file);
+  /// Streaming into `file` on disk: created (or truncated), or with `append` the existing file
+  /// opened for writing; `label` names it in messages.
+  ResultsWriter(const std::string& label, const std::filesystem::path& file, bool append = false);
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
@@ -57,10 +58,19 @@ public:
   /// appendRows, in chunks of `chunkRows` rows. Returns its handle for appendRows.
   std::size_t growingDataset(const std::string& path, std::size_t columns, std::size_t chunkRows,
                              const std::string& units = "");
+  /// An existing growing dataset (append mode), cut to its first `rows` rows; its handle.
+  std::size_t reopenGrowing(const std::string& path, std::size_t rows);
   /// Appends `n` rows (row-major, n x columns values) to a growing dataset.
   void appendRows(std::size_t dataset, const double* rows, std::size_t n);
   /// Rows in a growing dataset.
   std::size_t rowCount(std::size_t dataset) const;
+
+  /// A float64 dataset overwritten in place when it exists with these dims (no space is left
+  /// behind), else created (replacing one of other dims).
+  void overwrite(const std::string& path, const std::vector<double>& data,
+                 const std::vector<std::uint64_t>& dims);
+  /// Removes the dataset or group at `path`, if there is one.
+  void remove(const std::string& path);
 
   /// Scalar attribute on the group or dataset at `path` ("/" for the root); replaces one of the
   /// same name.

@@ -258,14 +258,28 @@ struct Recorder {
                  " (the response diverges: check the loads, the step or the tolerances)");
         return false;
       }
-    if (!record(t, y)) return false;
-    if (options.interrupt && *options.interrupt != 0) {
-      fail(SimulationStatus::Interrupted, t,
-           "signal " + std::to_string(*options.interrupt) + " (results kept up to this time)");
-      return false;
-    }
-    return true;
+    return record(t, y);
   }
+  /// After everything at output k (time t): a checkpoint by `capture` (the state, and the
+  /// integrator's) when one is due or the run is interrupted; false, with the interruption set,
+  /// to stop.
+  template <class Capture> bool after(long k, double t, Capture&& capture) {
+    const bool interrupted = options.interrupt && *options.interrupt != 0;
+    if (options.checkpoint &&
+        (interrupted || (options.checkpointInterval > 0 && t >= nextCheckpoint))) {
+      Checkpoint c = capture();
+      c.time = t;
+      c.output = k;
+      c.events = res.events;
+      options.checkpoint(c);
+      nextCheckpoint = t + options.checkpointInterval * (1 - 1e-9);
+    }
+    if (!interrupted) return true;
+    fail(SimulationStatus::Interrupted, t,
+         "signal " + std::to_string(*options.interrupt) + " (results kept up to this time)");
+    return false;
+  }
+  double nextCheckpoint = 0;
 };
 
 /// Times within round-off of each other (900 x 0.1 is not 90).
@@ -318,14 +332,16 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
   const auto n = static_cast<sunindextype>(system.stateSize());
   cv.y = N_VNew_Serial(n, cv.ctx);
   if (!cv.y) throw std::runtime_error("CVODE: cannot allocate the state vector");
-  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n) = y0;
+  const std::optional<Checkpoint>& from = o.resume;
+  const double t0 = from ? from->time : 0.0;
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n) = from ? from->state : y0;
   cv.mem = CVodeCreate(o.integrator == IntegratorKind::Adams ? CV_ADAMS : CV_BDF, cv.ctx);
   if (!cv.mem) throw std::runtime_error("CVODE: CVodeCreate failed");
   UserData ud;
   ud.system = &system;
   ud.cvode = cv.mem;
   ud.massUpdateSteps = o.massUpdateSteps;
-  check(CVodeInit(cv.mem, rhs, 0.0, cv.y), "CVodeInit");
+  check(CVodeInit(cv.mem, rhs, t0, cv.y), "CVodeInit");
   check(CVodeSetUserData(cv.mem, &ud), "CVodeSetUserData");
   check(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
   if (o.integrator == IntegratorKind::Adams) {
@@ -337,11 +353,12 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
     check(CVodeSetLinearSolver(cv.mem, cv.ls, cv.A), "CVodeSetLinearSolver");
   }
   const std::vector<Segment> segments = segmentsOf(system.breakpoints(), times, o.duration);
-  std::size_t p = 0;
-  ud.from = segments[0].from;
-  ud.to = segments[0].to;
+  std::size_t p = 0; // the segment after t0 (a restart at t0 was made before the checkpoint)
+  while (from && p + 1 < segments.size() && segments[p].end <= t0) ++p;
+  ud.from = segments[p].from;
+  ud.to = segments[p].to;
   check(CVodeSetMaxNumSteps(cv.mem, 100000000L), "CVodeSetMaxNumSteps");
-  check(CVodeSetStopTime(cv.mem, segments[0].end), "CVodeSetStopTime");
+  check(CVodeSetStopTime(cv.mem, segments[p].end), "CVodeSetStopTime");
   if (o.maxStep > 0) check(CVodeSetMaxStep(cv.mem, o.maxStep), "CVodeSetMaxStep");
   const int ne = system.eventCount();
   std::vector<int> found(static_cast<std::size_t>(ne));
@@ -418,8 +435,23 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
                         : std::string()));
     return false;
   };
+  // The state and CVODE's counters so far, for a checkpoint.
+  const auto capture = [&] {
+    Checkpoint c;
+    c.state = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(cv.y), n);
+    long steps = 0, evaluations = 0, failed = 0;
+    check(CVodeGetNumSteps(cv.mem, &steps), "CVodeGetNumSteps");
+    check(CVodeGetNumRhsEvals(cv.mem, &evaluations), "CVodeGetNumRhsEvals");
+    check(CVodeGetNumErrTestFails(cv.mem, &failed), "CVodeGetNumErrTestFails");
+    c.steps = res.steps + steps;
+    c.rhsEvaluations = res.rhsEvaluations + evaluations;
+    c.failedSteps = res.failedSteps + failed;
+    c.restarts = res.restarts;
+    return c;
+  };
   Eigen::VectorXd y(n);
-  for (std::size_t k = 1; k < times.size(); ++k) {
+  for (std::size_t k = from ? static_cast<std::size_t>(from->output) + 1 : 1; k < times.size();
+       ++k) {
     bool ok = true;
     while (ok && p + 1 < segments.size() && segments[p].end < times[k])
       if ((ok = advance(segments[p].end))) restart(t);
@@ -428,6 +460,7 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
     if (!out.output(times[k], y)) break;
     if (o.progress) o.progress(times[k], times[k] / o.duration);
     if (p + 1 < segments.size() && segments[p].end == times[k]) restart(t);
+    if (!out.after(static_cast<long>(k), times[k], capture)) break;
   }
   count();
 }
@@ -529,11 +562,20 @@ void runNewmark(CoupledSystem& system, ControlLoop* loop, const Eigen::VectorXd&
   else
     made.emplace(system, o.rtol, o.atol, o.massUpdateSteps, rho);
   NewmarkIntegrator& nm = *made;
-  const EvaluationStatus s0 = nm.start(0.0, y0);
-  if (s0 != EvaluationStatus::Ok) {
+  if (o.resume) {
+    nm.restore(o.resume->integrator);
+  } else if (const EvaluationStatus s0 = nm.start(0.0, y0); s0 != EvaluationStatus::Ok) {
     out.fail(Recorder::statusOf(s0), 0.0, Recorder::describe(s0));
     return;
   }
+  const auto capture = [&] {
+    Checkpoint c;
+    c.state = nm.state();
+    c.integrator = nm.save();
+    c.steps = nm.statistics().steps;
+    c.rhsEvaluations = nm.statistics().evaluations;
+    return c;
+  };
   // Each print interval is cut at the forces' jumps and the discrete controllers' sample times,
   // and every piece filled with whole steps of at most o.step, so that a step load starts on a
   // step boundary. A cut within round-off of a print time (900 x 0.1 is not 90) is taken at
@@ -556,7 +598,8 @@ void runNewmark(CoupledSystem& system, ControlLoop* loop, const Eigen::VectorXd&
     std::optional<double> jump; // a force steps at the end
   };
   std::vector<Piece> pieces;
-  for (std::size_t k = 1; k < times.size(); ++k) {
+  for (std::size_t k = o.resume ? static_cast<std::size_t>(o.resume->output) + 1 : 1;
+       k < times.size(); ++k) {
     pieces.clear();
     std::optional<double> atPrint;
     for (double j : jumps) {
@@ -593,6 +636,7 @@ void runNewmark(CoupledSystem& system, ControlLoop* loop, const Eigen::VectorXd&
       break;
     }
     if (o.progress) o.progress(times[k], times[k] / o.duration);
+    if (!out.after(static_cast<long>(k), times[k], capture)) break;
   }
   const NewmarkStatistics& s = nm.statistics();
   out.res.steps = s.steps;
@@ -620,11 +664,21 @@ std::vector<double> outputTimes(const SimulationOptions& o, const Eigen::VectorX
     throw std::invalid_argument("generalized-alpha: rho_infinity must be in [0, 1]");
   if (y0.size() != stateSize || !y0.allFinite())
     throw std::invalid_argument("initial state: wrong size or non-finite");
+  if (o.checkpointInterval < 0 || !std::isfinite(o.checkpointInterval))
+    throw std::invalid_argument("the checkpoint interval must be >= 0");
   const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
   const auto nOut = static_cast<long>(std::floor(o.duration / dt * (1 + 1e-12)));
   std::vector<double> times;
   for (long k = 0; k <= nOut; ++k) times.push_back(static_cast<double>(k) * dt);
   if (o.duration - times.back() > 1e-9 * o.duration) times.push_back(o.duration);
+  if (const std::optional<Checkpoint>& c = o.resume) {
+    const auto k = static_cast<std::size_t>(c->output);
+    if (c->output < 0 || k >= times.size() || !near(times[k], c->time) ||
+        c->state.size() != stateSize || !c->state.allFinite())
+      throw std::invalid_argument("the checkpoint (t = " + std::to_string(c->time) + ", output " +
+                                  std::to_string(c->output) +
+                                  ") does not fit this run's print times or state");
+  }
   return times;
 }
 
@@ -641,7 +695,17 @@ SimulationResult integrate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
   }
   Recorder out{system, res, options, {}};
   const auto start = std::chrono::steady_clock::now();
-  if (!out.output(0.0, y0)) return res;
+  if (const std::optional<Checkpoint>& c = options.resume) {
+    res.steps = c->steps;
+    res.rhsEvaluations = c->rhsEvaluations;
+    res.failedSteps = c->failedSteps;
+    res.restarts = c->restarts;
+    res.events = c->events;
+  } else if (!out.output(0.0, y0)) {
+    return res;
+  }
+  out.nextCheckpoint =
+      (options.resume ? options.resume->time : 0.0) + options.checkpointInterval * (1 - 1e-9);
   run(out);
   res.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   system.holdMass(false);
@@ -675,6 +739,9 @@ SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
 
 SimulationResult simulate(ControlLoop& loop, const Eigen::VectorXd& y0,
                           const SimulationOptions& o) {
+  if (o.checkpoint || o.resume)
+    throw std::invalid_argument("runs with control systems are not checkpointed or resumed yet "
+                                "(their blocks' discrete modes are not saved)");
   const std::vector<double> times = outputTimes(o, y0, loop.stateSize());
   ControlledOde ode(loop, o.duration);
   return integrate(ode, y0, o, times, [&](Recorder& out) {

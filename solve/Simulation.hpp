@@ -40,6 +40,27 @@ bool fixedStep(IntegratorKind k);
 /// Bounds that keep a run finite: print intervals and fixed steps per duration.
 constexpr double kMaxOutputs = 1e7, kMaxSteps = 1e12;
 
+/// A located switching event: the time, the switching function and the direction of its crossing
+/// (+1 rising, -1 falling).
+struct SimulationEvent {
+  double time = 0;
+  int function = 0;
+  int direction = 0;
+};
+
+/// The full state of a run just after one of its outputs: enough to continue it
+/// (SimulationOptions::resume) as if it had not stopped, bit for bit with the fixed-step
+/// integrators (but for mass_update_steps, whose held mass matrix is refreshed at the first step),
+/// within the tolerances with CVODE (it restarts there with a new multistep history).
+struct Checkpoint {
+  double time = 0;
+  long output = 0;                // the output's index among the print times (0: t = 0)
+  Eigen::VectorXd state;          // y
+  std::vector<double> integrator; // NewmarkIntegrator::save(); empty with CVODE
+  long steps = 0, rhsEvaluations = 0, failedSteps = 0, restarts = 0;
+  std::vector<SimulationEvent> events; // located so far
+};
+
 struct SimulationOptions {
   double duration = 0;       // end time (from t = 0)
   double outputInterval = 0; // print interval; 0: 100 intervals
@@ -56,22 +77,21 @@ struct SimulationOptions {
   /// non-finite load, say): the run then stops there with NonFinite and that message.
   std::function<std::string(double t, const Eigen::VectorXd& y, const Snapshot& s)> output;
   /// Nonzero (a signal's number, set by its handler) stops the run after the next output, with
-  /// status Interrupted.
+  /// status Interrupted (and a checkpoint there, when `checkpoint` is set).
   const volatile std::sig_atomic_t* interrupt = nullptr;
+  /// Checkpoints: `checkpoint` receives one after the first output at least checkpointInterval
+  /// after the last (0: only at an interruption). Not for runs with control systems.
+  double checkpointInterval = 0;
+  std::function<void(const Checkpoint&)> checkpoint;
+  /// Continues from this checkpoint instead of starting at t = 0: the outputs after its own
+  /// follow (the same print times, forces and breakpoints as the run that made it).
+  std::optional<Checkpoint> resume;
   /// Names state y[i] in failure messages ("appendage right mode 3 rate"); "y[i]" without it.
   std::function<std::string(Eigen::Index i)> stateName;
 };
 
 enum class SimulationStatus { Success, IntegratorFailure, SingularMass, NonFinite, Interrupted };
 const char* toString(SimulationStatus s);
-
-/// A located switching event: the time, the switching function and the direction of its crossing
-/// (+1 rising, -1 falling).
-struct SimulationEvent {
-  double time = 0;
-  int function = 0;
-  int direction = 0;
-};
 
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::Success;

@@ -1,6 +1,7 @@
 #include "solve/SimulationResults.hpp"
 
 #include "solve/ResultsFile.hpp"
+#include "solve/ResultsReader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -303,8 +304,8 @@ struct SimulationResultsFile::Impl {
   std::vector<double> row;                   // work
   std::size_t written = 0;
 
-  Impl(const std::filesystem::path& file, const SimulationSetup& s)
-      : setup(s), w(file.string(), file), defs(simulationSeriesDefinitions(s)) {}
+  Impl(const std::filesystem::path& file, const SimulationSetup& s, bool append = false)
+      : setup(s), w(file.string(), file, append), defs(simulationSeriesDefinitions(s)) {}
 
   void flushRows() {
     w.appendRows(timeId, times.data(), times.size());
@@ -371,7 +372,82 @@ SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
   w.flush(); // a valid file, "running", from the start
 }
 
+SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
+                                             const SimulationSetup& setup, const Checkpoint& from)
+    : impl_(std::make_unique<Impl>(file, setup, true)) {
+  Impl& m = *impl_;
+  const auto rows = static_cast<std::size_t>(from.output) + 1;
+  m.timeId = m.w.reopenGrowing("/time", rows);
+  for (const SeriesDefinition& d : m.defs) m.ids.push_back(m.w.reopenGrowing(d.path, rows));
+  m.buffered.resize(m.defs.size());
+  m.written = rows;
+  m.w.remove("/control/events"); // written again, whole, at the end
+  m.w.attribute("/", "status", std::string("running"));
+  m.w.attribute("/", "resumed_at", from.time);
+  m.w.flush();
+}
+
 SimulationResultsFile::~SimulationResultsFile() = default;
+
+void SimulationResultsFile::checkpoint(const Checkpoint& c) {
+  Impl& m = *impl_;
+  m.flushRows();
+  if (m.written != static_cast<std::size_t>(c.output) + 1)
+    throw std::logic_error("checkpoint at output " + std::to_string(c.output) + " with " +
+                           std::to_string(m.written) + " outputs written");
+  ResultsWriter& w = m.w;
+  w.overwrite("/checkpoint/counters",
+              {c.time, static_cast<double>(c.output), static_cast<double>(c.steps),
+               static_cast<double>(c.rhsEvaluations), static_cast<double>(c.failedSteps),
+               static_cast<double>(c.restarts)},
+              {6});
+  w.attribute("/checkpoint/counters", "columns",
+              std::string("time output steps rhs_evaluations failed_steps restarts"));
+  w.overwrite("/checkpoint/state", {c.state.data(), c.state.data() + c.state.size()},
+              {static_cast<std::uint64_t>(c.state.size())});
+  if (!c.integrator.empty())
+    w.overwrite("/checkpoint/integrator", c.integrator, {c.integrator.size()});
+  std::vector<double> events;
+  for (const SimulationEvent& e : c.events)
+    events.insert(events.end(),
+                  {e.time, static_cast<double>(e.function), static_cast<double>(e.direction)});
+  if (events.empty())
+    w.remove("/checkpoint/events");
+  else
+    w.overwrite("/checkpoint/events", events, {c.events.size(), 3});
+  w.flush();
+}
+
+Checkpoint readCheckpoint(const std::filesystem::path& file) {
+  const ResultsReader r(file);
+  if (!r.hasDataset("/checkpoint/counters"))
+    throw ResultsReadError(file.string() + ": has no checkpoint to resume from (/checkpoint)");
+  const ResultsSeries counters = r.read("/checkpoint/counters");
+  const ResultsSeries state = r.read("/checkpoint/state");
+  if (counters.values.size() != 6 || state.dims.size() != 1)
+    throw ResultsReadError(file.string() + ": /checkpoint: counters or state of the wrong shape");
+  Checkpoint c;
+  c.time = counters.values[0];
+  c.output = static_cast<long>(counters.values[1]);
+  c.steps = static_cast<long>(counters.values[2]);
+  c.rhsEvaluations = static_cast<long>(counters.values[3]);
+  c.failedSteps = static_cast<long>(counters.values[4]);
+  c.restarts = static_cast<long>(counters.values[5]);
+  c.state = Eigen::Map<const Eigen::VectorXd>(state.values.data(),
+                                              static_cast<Eigen::Index>(state.values.size()));
+  if (r.hasDataset("/checkpoint/integrator"))
+    c.integrator = r.read("/checkpoint/integrator").values;
+  if (r.hasDataset("/checkpoint/events")) {
+    const std::vector<double> e = r.read("/checkpoint/events").values;
+    for (std::size_t i = 0; i + 2 < e.size(); i += 3)
+      c.events.push_back({e[i], static_cast<int>(e[i + 1]), static_cast<int>(e[i + 2])});
+  }
+  if (c.output < 0 || static_cast<std::size_t>(c.output) >= r.time().size() ||
+      r.time()[static_cast<std::size_t>(c.output)] != c.time)
+    throw ResultsReadError(file.string() + ": /checkpoint: output " + std::to_string(c.output) +
+                           " at t = " + std::to_string(c.time) + " is not among the results");
+  return c;
+}
 
 std::size_t SimulationResultsFile::rows() const {
   return impl_->written + impl_->times.size();
@@ -421,6 +497,7 @@ void SimulationResultsFile::finish(const SimulationResult& r) {
     w.attribute("/", "status_message", r.message);
     w.attribute("/", "failure_time", r.failureTime);
   }
+  if (r.status == SimulationStatus::Success) w.remove("/checkpoint"); // nothing left to resume
   w.attribute("/", "status", std::string(statusName(r.status)));
   w.close();
 }

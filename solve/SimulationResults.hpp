@@ -57,6 +57,10 @@ public:
   static constexpr std::size_t kFlushRows = 256;
   SimulationResultsFile(const std::filesystem::path& file, const Scenario& scenario,
                         const SimulationSetup& setup, const SimulateRunInfo& info);
+  /// Continues the results file `file` (a copy of an interrupted run's) from checkpoint `from`:
+  /// its series cut to the outputs up to the checkpoint, `status` "running" again.
+  SimulationResultsFile(const std::filesystem::path& file, const SimulationSetup& setup,
+                        const Checkpoint& from);
   ~SimulationResultsFile();
   SimulationResultsFile(const SimulationResultsFile&) = delete;
   SimulationResultsFile& operator=(const SimulationResultsFile&) = delete;
@@ -66,6 +70,9 @@ public:
   std::string append(double t, const Eigen::VectorXd& y, const Snapshot& s);
   /// Outputs kept.
   std::size_t rows() const;
+  /// Writes the rows so far and `c` into /checkpoint (replacing the last one), so that the file
+  /// on disk can be resumed from there.
+  void checkpoint(const Checkpoint& c);
   /// Writes the buffered rows, the run's statistics and events, `status` ("complete",
   /// "interrupted" or "failed", with `status_message` and `failure_time`), and closes the file.
   void finish(const SimulationResult& r);
@@ -74,6 +81,9 @@ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The last checkpoint in a results file; ResultsReadError if it has none.
+Checkpoint readCheckpoint(const std::filesystem::path& file);
 
 /// The complete file of a run held in memory (any status).
 void writeSimulationResults(const std::filesystem::path& file, const Scenario& scenario,

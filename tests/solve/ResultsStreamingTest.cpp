@@ -115,4 +115,50 @@ TEST_F(ResultsStreaming, ARunningFileIsRefusedAndANonFiniteOutputIsNamedAndNotKe
   EXPECT_NE(r.incompleteWarning().find("simulation failed at t = 0.0005: test"), std::string::npos);
 }
 
+// Resuming a complete file from an earlier checkpoint (Newmark, deterministic): the series are
+// cut to the checkpoint's output and continued, and the file equals the uninterrupted one.
+TEST_F(ResultsStreaming, ResumingFromAnEarlierCheckpointCutsAndContinuesBitForBit) {
+  std::string text = text_;
+  const std::string adams = "integrator = \"adams\"";
+  text.replace(text.find(adams), adams.size(), "integrator = \"newmark\"\nstep = 1e-4");
+  const solve::Scenario s = solve::parseScenario(text, dir_ / "t3.toml");
+  solve::SimulationSetup setup = solve::buildSimulation(s);
+  const fs::path whole = dir_ / "whole.h5", cut = dir_ / "cut.h5";
+  std::vector<solve::Checkpoint> kept;
+  {
+    solve::SimulationResultsFile out(whole, s, setup, {"test", "test"});
+    setup.options.output = [&](double t, const Eigen::VectorXd& y, const solve::Snapshot& sn) {
+      return out.append(t, y, sn);
+    };
+    setup.options.checkpointInterval = 0.5;
+    setup.options.checkpoint = [&](const solve::Checkpoint& c) {
+      out.checkpoint(c);
+      kept.push_back(c);
+    };
+    const solve::SimulationResult r = solve::simulate(setup);
+    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+    out.finish(r);
+  }
+  ASSERT_EQ(kept.size(), 4u); // t = 0.5, 1, 1.5, 2
+  EXPECT_NEAR(kept[1].time, 1.0, 1e-12);
+  fs::copy_file(whole, cut, fs::copy_options::overwrite_existing);
+  {
+    solve::SimulationResultsFile out(cut, setup, kept[1]);
+    EXPECT_EQ(out.rows(), static_cast<std::size_t>(kept[1].output) + 1);
+    setup.options.output = [&](double t, const Eigen::VectorXd& y, const solve::Snapshot& sn) {
+      return out.append(t, y, sn);
+    };
+    setup.options.checkpoint = nullptr;
+    setup.options.resume = kept[1];
+    const solve::SimulationResult r = solve::simulate(setup);
+    ASSERT_EQ(r.status, solve::SimulationStatus::Success) << r.message;
+    out.finish(r);
+  }
+  const solve::ResultsReader a(whole), b(cut);
+  EXPECT_EQ(b.status(), "complete");
+  EXPECT_FALSE(b.hasDataset("/checkpoint/state")); // a complete run keeps none
+  ASSERT_EQ(a.datasets(), b.datasets());
+  for (const std::string& p : a.datasets()) EXPECT_EQ(a.read(p).values, b.read(p).values) << p;
+}
+
 } // namespace

@@ -2,7 +2,10 @@
 // valid results file marked status = "interrupted" holding every output up to the stop, bit for
 // bit the rows of an uninterrupted run (fixed-step Newmark is deterministic, and its steps fill
 // each print interval independently of the duration); kill -9 leaves the previous file as it
-// was, and the temporary the killed run was streaming to is refused as incomplete.
+// was, and the temporary the killed run was streaming to is refused as incomplete; and
+// `simulate --resume` continues an interrupted run from its checkpoint: 20 runs stopped at
+// random times, each resumed, equal the uninterrupted run bit for bit (Newmark), and within the
+// tolerances by CVODE.
 #include "solve/ResultsReader.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
@@ -13,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <random>
 #include <regex>
 #include <sys/wait.h>
 #include <thread>
@@ -48,6 +52,66 @@ protected:
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
+  /// Starts `flexdyn simulate SCENARIO --out OUT` (a fresh OUT), waits until it streams to its
+  /// temporary (it is integrating), sends `signal` after `delay` and returns the wait status.
+  static int signalAfter(const std::string& scenario, const std::string& out, int signal,
+                         std::chrono::microseconds delay) {
+    fs::remove(dir_ / out);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (chdir(dir_.c_str()) != 0) _exit(127);
+      const int fd = open((out + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 2);
+      execl(FLEXDYN_BINARY, FLEXDYN_BINARY, "simulate", scenario.c_str(), "--out", out.c_str(),
+            "--checkpoint-interval", "0.5", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    const auto streaming = [&] {
+      for (const auto& e : fs::directory_iterator(dir_))
+        if (e.path().filename().string().rfind("." + out + ".tmp-", 0) == 0) return true;
+      return fs::exists(dir_ / out); // done already
+    };
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < until && !streaming())
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::this_thread::sleep_for(delay);
+    kill(pid, signal);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return status;
+  }
+
+  /// Stops `scenario` at random times until 20 runs were interrupted, resumes each, and checks
+  /// the resumed file against `whole` with `expectSame`.
+  template <class Compare>
+  static void interruptAndResume(const std::string& scenario, const std::string& whole,
+                                 Compare&& expectSame) {
+    const ResultsReader reference(dir_ / whole);
+    std::mt19937 random(16);
+    double longest = 400e3; // us: shrunk when a run ends before its signal
+    int interrupted = 0;
+    for (int attempt = 0; attempt < 60 && interrupted < 20; ++attempt) {
+      const auto delay = std::chrono::microseconds(
+          static_cast<long>(std::uniform_real_distribution<double>(0.0, longest)(random)));
+      const int status = signalAfter(scenario, "cut.h5", SIGINT, delay);
+      ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+      if (WEXITSTATUS(status) == 0) { // finished first
+        longest *= 0.7;
+        continue;
+      }
+      ASSERT_EQ(WEXITSTATUS(status), 128 + SIGINT) << slurp(dir_ / "cut.h5.err");
+      ++interrupted;
+      const double tStop = ResultsReader(dir_ / "cut.h5").time().back();
+      const auto r = runFlexdyn("simulate --resume cut.h5 -q", dir_);
+      ASSERT_EQ(r.status, 0) << "stopped at t = " << tStop << "\n" << r.err;
+      const ResultsReader resumed(dir_ / "cut.h5");
+      EXPECT_EQ(resumed.status(), "complete");
+      expectSame(reference, resumed, tStop);
+    }
+    EXPECT_EQ(interrupted, 20);
+    flexdyn::test::expectNoTemporaries(dir_);
+  }
+
   /// Starts `flexdyn simulate long.toml --out OUT`, waits until it reports progress below 100 %
   /// (it is integrating), sends `signal` and returns the raw wait status.
   static int runAndSignal(const std::string& out, int signal) {
@@ -71,10 +135,17 @@ protected:
     return status;
   }
 
-  /// Every dataset of `a` equals `b`'s bit for bit.
+  /// The results' datasets (not the checkpoint an interrupted run keeps).
+  static std::vector<std::string> series(const ResultsReader& r) {
+    std::vector<std::string> paths = r.datasets();
+    std::erase_if(paths, [](const std::string& p) { return p.rfind("/checkpoint/", 0) == 0; });
+    return paths;
+  }
+
+  /// Every series of `a` equals `b`'s bit for bit.
   static void expectSameDatasets(const ResultsReader& a, const ResultsReader& b) {
-    const std::vector<std::string> paths = a.datasets();
-    EXPECT_EQ(paths, b.datasets());
+    const std::vector<std::string> paths = series(a);
+    EXPECT_EQ(paths, series(b));
     EXPECT_GT(paths.size(), 10u);
     for (const std::string& p : paths) {
       const auto x = a.read(p), y = b.read(p);
@@ -152,6 +223,64 @@ TEST_F(InterruptedRun, KillNineLeavesThePreviousFileAndAnIncompleteTemporary) {
     EXPECT_NE(std::string(e.what()).find(temporaries[0].string()), std::string::npos) << e.what();
   }
   fs::remove(temporaries[0]);
+}
+
+TEST_F(InterruptedRun, TwentyRunsStoppedAtRandomAndResumedEqualTheUninterruptedRun) {
+  std::ofstream(dir_ / "resume.toml")
+      << std::regex_replace(base_, std::regex("duration = 2.0"), "duration = 4.0");
+  ASSERT_EQ(runFlexdyn("simulate resume.toml --out whole.h5 -q", dir_).status, 0);
+  interruptAndResume("resume.toml", "whole.h5",
+                     [](const ResultsReader& whole, const ResultsReader& resumed, double) {
+                       expectSameDatasets(whole, resumed);
+                     });
+}
+
+TEST_F(InterruptedRun, CvodeRunsStoppedAndResumedAgreeWithinTheTolerances) {
+  // CVODE restarts at the checkpoint with a new multistep history: the same to its tolerances.
+  std::string adams = std::regex_replace(base_, std::regex("integrator = \"newmark\"\nstep = 2e-5"),
+                                         "integrator = \"adams\"");
+  std::ofstream(dir_ / "adams.toml")
+      << std::regex_replace(adams, std::regex("duration = 2.0"), "duration = 10.0");
+  ASSERT_EQ(runFlexdyn("simulate adams.toml --out adams_whole.h5 -q", dir_).status, 0);
+  interruptAndResume("adams.toml", "adams_whole.h5",
+                     [](const ResultsReader& whole, const ResultsReader& resumed, double tStop) {
+                       EXPECT_EQ(whole.time(), resumed.time());
+                       for (const char* p :
+                            {"/states/beam/modes", "/loads/beam/modal_displacement/force",
+                             "/loads/beam/modal_acceleration/force"}) {
+                         const auto a = whole.read(p), b = resumed.read(p);
+                         ASSERT_EQ(a.values.size(), b.values.size()) << p;
+                         double peak = 0, diff = 0;
+                         for (std::size_t i = 0; i < a.values.size(); ++i) {
+                           peak = std::max(peak, std::abs(a.values[i]));
+                           diff = std::max(diff, std::abs(a.values[i] - b.values[i]));
+                         }
+                         EXPECT_LT(diff, 1e-6 * peak) << p << ", stopped at t = " << tStop;
+                       }
+                     });
+}
+
+TEST_F(InterruptedRun, ResumeRefusesWhatItCannotContinue) {
+  std::ofstream(dir_ / "done.toml")
+      << std::regex_replace(base_, std::regex("duration = 2.0"), "duration = 0.05");
+  ASSERT_EQ(runFlexdyn("simulate done.toml --out done.h5 -q", dir_).status, 0);
+  const std::string before = slurp(dir_ / "done.h5");
+  auto r = runFlexdyn("simulate --resume done.h5", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("done.h5: the run is complete: nothing to resume"), std::string::npos)
+      << r.err;
+  r = runFlexdyn("simulate --resume long.toml", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("long.toml: not an HDF5 file"), std::string::npos) << r.err;
+  r = runFlexdyn("simulate done.toml --resume done.h5", dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("or --resume RESULTS.h5"), std::string::npos) << r.err;
+  r = runFlexdyn("simulate done.toml --out x.h5 --checkpoint-interval -1", dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--checkpoint-interval must be a time >= 0"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir_ / "done.h5"), before);
+  EXPECT_FALSE(fs::exists(dir_ / "x.h5"));
+  flexdyn::test::expectNoTemporaries(dir_);
 }
 
 } // namespace

@@ -13,9 +13,11 @@
 #include "solve/SummaryListing.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 namespace flexdyn::cli {
 
@@ -42,8 +44,16 @@ void writeCsv(const std::filesystem::path& dir, const std::filesystem::path& h5,
 
 int runSimulate(const std::vector<std::string>& args) {
   po::options_description desc("options");
-  desc.add_options()("scenario", po::value<std::string>()->required(), "scenario file (TOML)")(
-      "out", po::value<std::string>()->required(), "results file (HDF5) to write")(
+  desc.add_options()("scenario", po::value<std::string>(), "scenario file (TOML)")(
+      "out", po::value<std::string>(),
+      "results file (HDF5) to write (with --resume: instead of "
+      "replacing RESULTS.h5)")(
+      "resume", po::value<std::string>(),
+      "continue an interrupted run from the last checkpoint in its results file, RESULTS.h5 "
+      "(its scenario and databases as they were)")(
+      "checkpoint-interval", po::value<double>()->default_value(0.0),
+      "keep a checkpoint of the full state in the results file every this much simulated time "
+      "(also one when interrupted), for --resume; not with control systems")(
       "csv", po::value<std::string>(), "also write every series as CSV into this folder")(
       "listing", po::value<std::string>(),
       "write the summary listing ([simulation] summary_interval) to this file instead of stdout")(
@@ -51,13 +61,40 @@ int runSimulate(const std::vector<std::string>& args) {
   po::positional_options_description pos;
   pos.add("scenario", 1);
   po::variables_map vm;
-  if (!parseOptions("flexdyn simulate SCENARIO.toml --out RESULTS.h5 [--csv DIR] [--listing FILE]",
+  if (!parseOptions("flexdyn simulate SCENARIO.toml --out RESULTS.h5 [--csv DIR] [--listing FILE] "
+                    "[--checkpoint-interval T]\n       flexdyn simulate --resume RESULTS.h5 "
+                    "[--out OTHER.h5] [--csv DIR] [--listing FILE]",
                     desc, pos, args, vm))
     return 0;
   const bool quiet = vm["quiet"].as<bool>();
+  const bool resume = vm.count("resume") > 0;
+  if (resume == (vm.count("scenario") > 0))
+    throw UsageError{"give a scenario (and --out), or --resume RESULTS.h5"};
+  if (!resume && !vm.count("out")) throw UsageError{"the option '--out' is required"};
+  const double every = vm["checkpoint-interval"].as<double>();
+  if (!(every >= 0) || !std::isfinite(every))
+    throw UsageError{"--checkpoint-interval must be a time >= 0"};
 
-  const solve::Scenario scenario = solve::readScenario(vm["scenario"].as<std::string>());
+  // A resumed run: the scenario kept in the results, the last checkpoint there.
+  std::optional<solve::Checkpoint> from;
+  std::filesystem::path resumed;
+  if (resume) {
+    resumed = vm["resume"].as<std::string>();
+    const solve::ResultsReader r(resumed);
+    if (r.status() == "complete")
+      throw std::runtime_error(resumed.string() + ": the run is complete: nothing to resume");
+    from = solve::readCheckpoint(resumed);
+  }
+  const solve::Scenario scenario = [&] {
+    if (!resume) return solve::readScenario(vm["scenario"].as<std::string>());
+    const solve::ResultsReader r(resumed);
+    const auto text = r.rootAttribute("scenario"), file = r.rootAttribute("scenario_file");
+    if (!text || !file) throw std::runtime_error(resumed.string() + ": no scenario to resume");
+    return solve::parseScenario(*text, *file);
+  }();
   solve::SimulationSetup setup = solve::buildSimulation(scenario);
+  if (setup.loop && (resume || every > 0))
+    throw UsageError{"runs with control systems are not checkpointed or resumed yet"};
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   if (!quiet)
@@ -74,10 +111,22 @@ int runSimulate(const std::vector<std::string>& args) {
   setup.options.interrupt = signals.flag();
   std::string command = "flexdyn simulate";
   for (const std::string& s : args) command += " " + s;
-  const std::string out = vm["out"].as<std::string>();
+  const std::string out = vm.count("out") ? vm["out"].as<std::string>() : resumed.string();
+  setup.options.resume = from;
+  setup.options.checkpointInterval = every;
   solve::SimulationResult res, listed; // listed: the summary listing's outputs only
   writeAtomically(out, [&](const std::filesystem::path& tmp) {
-    solve::SimulationResultsFile file(tmp, scenario, setup, {"flexdyn " FLEXDYN_VERSION, command});
+    std::optional<solve::SimulationResultsFile> made;
+    if (resume) {
+      std::filesystem::copy_file(resumed, tmp);
+      made.emplace(tmp, setup, *from);
+    } else {
+      made.emplace(tmp, scenario, setup,
+                   solve::SimulateRunInfo{"flexdyn " FLEXDYN_VERSION, command});
+    }
+    solve::SimulationResultsFile& file = *made;
+    if (!setup.loop)
+      setup.options.checkpoint = [&](const solve::Checkpoint& c) { file.checkpoint(c); };
     setup.options.output = [&](double t, const Eigen::VectorXd& y, const solve::Snapshot& s) {
       std::string why = file.append(t, y, s);
       if (why.empty() && setup.summaryInterval > 0 &&
