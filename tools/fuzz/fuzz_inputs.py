@@ -26,15 +26,11 @@ TOML_OTHER = ['""', '"x"', '[]', '[0]', '[[0.0,0.0,0.0]]', 'true', '{}', '"step:
 NUM = re.compile(r'[-+]?\d*\.\d*([EeDd][-+]?\d+)?')
 
 
-def kept_partial(path):
-    """Whether `path` is a results file whose run failed and kept what it had."""
-    try:
-        import h5py
-        with h5py.File(path, 'r') as f:
-            status = f.attrs.get('status', b'')
-        return (status.decode() if isinstance(status, bytes) else status) == 'failed'
-    except Exception:
-        return False
+def kept_partial(flexdyn, path):
+    """Whether `path` is a results file whose run failed and kept what it had (flexdyn's own
+    reader says so: no h5py needed)."""
+    r = subprocess.run([flexdyn, 'peaks', path], capture_output=True, text=True, timeout=60)
+    return r.returncode == 0 and ': status failed' in r.stderr
 
 
 def run(cmd, cwd, out):
@@ -50,7 +46,7 @@ def run(cmd, cwd, out):
     if r.returncode < 0 or r.returncode > 2 or aborted:
         problems.append('CRASH rc=%d %s' % (r.returncode, r.stderr.strip()[-300:]))
     elif r.returncode != 0:
-        if os.path.exists(out) and not kept_partial(out):
+        if os.path.exists(out) and not kept_partial(cmd[0], out):
             problems.append('LEFT ' + out)
         if not re.search(r'\.(bdf|toml|h5|csv)\b', r.stderr) and r.returncode == 1:
             problems.append('VAGUE ' + r.stderr.strip()[-200:])
