@@ -1,6 +1,7 @@
 #include "solve/SimulationSetup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -449,6 +450,39 @@ std::string coordinateName(const CoupledSystem& sys, Eigen::Index i) {
   return "y[" + std::to_string(i) + "]";
 }
 
+/// The fixed step's warning when it does not resolve the highest mode kept (fewer than 10 steps
+/// per period): the mode, its frequency, the step that would, and what the trapezoidal rule does
+/// to it (period lengthened to h omega / (2 atan(h omega / 2)) of itself).
+std::string stepWarning(const synth::LinearAssembly& la, const SimulationOptions& o,
+                        const synth::Units& u) {
+  if (!fixedStep(o.integrator)) return "";
+  double fMax = 0;
+  std::string which;
+  const auto consider = [&](const synth::ComponentModes* c, const std::vector<std::int64_t>& modes,
+                            const std::string& name) {
+    for (const std::int64_t m : modes)
+      if (c && c->frequencyHz[m] > fMax) {
+        fMax = c->frequencyHz[m];
+        which = name + " mode " + std::to_string(m + 1);
+      }
+  };
+  consider(la.station().component.get(), la.station().modes, la.station().name);
+  for (std::size_t j = 0; j < la.appendageCount(); ++j)
+    consider(la.appendage(j).component.get(), la.appendage(j).modes, la.appendage(j).name);
+  if (!(fMax * o.step > 0.1)) return "";
+  const double wh = 2 * M_PI * fMax * o.step;
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "simulation.step %g %s gives %.3g steps per period of the highest mode kept (%s, "
+                "%.6g Hz): it is not resolved (its period lengthened %.3gx%s); step <= %.3g %s "
+                "would resolve it (10 steps per period)",
+                o.step, u.time.c_str(), 1.0 / (fMax * o.step), which.c_str(), fMax,
+                wh / (2 * std::atan(wh / 2)),
+                o.integrator == IntegratorKind::GeneralizedAlpha ? ", and damped" : "", 0.1 / fMax,
+                u.time.c_str());
+  return text;
+}
+
 SimulationSetup buildSimulation(const Scenario& s) {
   if (!s.simulation.present)
     throw ScenarioError({s.file.string(), 1, 1}, "simulation",
@@ -584,6 +618,8 @@ SimulationSetup buildSimulation(const Scenario& s) {
     lm.LE = mats[4].size() ? Eigen::VectorXd(mats[4].col(0)) : Eigen::VectorXd::Zero(rows);
     out.internalLoads.push_back(std::move(lm));
   }
+  if (std::string w = stepWarning(la, out.options, out.units); !w.empty())
+    out.warnings.push_back(std::move(w));
   return out;
 }
 

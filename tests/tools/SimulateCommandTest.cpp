@@ -199,6 +199,25 @@ TEST_F(SimulateCommand, ARunThatFailsKeepsWhatItHasMarkedFailed) {
   flexdyn::test::expectNoTemporaries(dir_);
 }
 
+// A fixed step that does not resolve the highest mode kept (the beam's 5th, 113.69 Hz, Table 1)
+// runs, with a warning naming the mode, the steps per period and the step that would.
+TEST_F(SimulateCommand, AFixedStepTooCoarseForAKeptModeIsNamed) {
+  const fs::path coarse =
+      variant("coarse.toml", "integrator = \"adams\"", "integrator = \"newmark\"\nstep = 0.002");
+  const Result r = runFlexdyn("simulate " + coarse.string() + " --out coarse.h5 -q", dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + coarse.string() +
+                       ": simulation.step 0.002 s gives 4.4 steps "
+                       "per period of the highest mode kept "
+                       "(beam mode 5, 113.686 Hz)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("step <= 0.00088 s would resolve it"), std::string::npos) << r.err;
+  const fs::path fine =
+      variant("fine.toml", "integrator = \"adams\"", "integrator = \"newmark\"\nstep = 0.0008");
+  EXPECT_EQ(runFlexdyn("simulate " + fine.string() + " --out fine.h5 -q", dir_).err, "");
+}
+
 TEST_F(SimulateCommand, BadScenariosNameLineAndKeyAndWriteNothing) {
   expectFailure(variant("nodb.toml", "\"table1_table3_cantilever.h5\"", "\"missing.h5\"").string(),
                 ".*nodb.toml:2[0-9]:[0-9]+: appendage\\[1\\]\\.database: no such database");

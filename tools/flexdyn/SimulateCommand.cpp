@@ -93,6 +93,9 @@ int runSimulate(const std::vector<std::string>& args) {
     return solve::parseScenario(*text, *file);
   }();
   solve::SimulationSetup setup = solve::buildSimulation(scenario);
+  for (const std::string& w : setup.warnings)
+    std::fprintf(stderr, "flexdyn simulate: warning: %s: %s\n", scenario.file.string().c_str(),
+                 w.c_str());
   if (setup.loop && (resume || every > 0))
     throw UsageError{"runs with control systems are not checkpointed or resumed yet"};
   const auto start = std::chrono::steady_clock::now();
