@@ -482,16 +482,15 @@ void validate(const ComponentModes& c, const std::string& file) {
   const Checker dofs = ck.in("dofs");
   for (std::size_t i = 0; i < c.dofs.size(); ++i) {
     const Dof& d = c.dofs[i];
-    const std::string what = "row " + std::to_string(i) + " (" + std::to_string(d.grid) + ", " +
-                             std::to_string(d.component) + ")";
+    const std::string what = "row " + std::to_string(i) + ": dof (" + std::to_string(d.grid) +
+                             ", " + std::to_string(d.component) + ")";
     dofs.require(d.component >= 0 && d.component <= 6, what + ": component is not 0..6");
     if (d.component == 0) // a scalar point: an id that is not a node
       dofs.require(ids.count(d.grid) == 0,
-                   what + ": scalar point (component 0) id is also a grid in nodes/id");
+                   what + ": scalar point id is also a node (a grid in nodes/id)");
     else
-      dofs.require(ids.count(d.grid) == 1,
-                   what + ": grid " + std::to_string(d.grid) + " is not in nodes/id");
-    dofs.require(seen.emplace(d.grid, d.component).second, what + ": the DOF is listed twice");
+      dofs.require(ids.count(d.grid) == 1, what + ": grid is not among the nodes (nodes/id)");
+    dofs.require(seen.emplace(d.grid, d.component).second, what + " is listed twice");
   }
 
   ck.in("modes/generalized_mass").size(c.generalizedMass.size(), nModes, "entries (n_modes)");

@@ -276,7 +276,7 @@ TEST_F(DatabaseCorruption, DofOfAMissingNodeIsNamed) {
   for (const Dof& d : makeArm().dofs) dofs.insert(dofs.end(), {d.grid, d.component});
   dofs[2 * 7] = 25; // row 7 was (20, 2)
   ASSERT_NO_FATAL_FAILURE(replaceDataset(broken_, kArm + "/dofs", {25, 2}, dofs));
-  expectRefused(kArm + "/dofs", "row 7 (25, 2): grid 25 is not in nodes/id");
+  expectRefused(kArm + "/dofs", "row 7: dof (25, 2): grid is not among the nodes");
 }
 
 TEST_F(DatabaseCorruption, DuplicateDofIsNamed) {
@@ -284,7 +284,7 @@ TEST_F(DatabaseCorruption, DuplicateDofIsNamed) {
   for (const Dof& d : makeArm().dofs) dofs.insert(dofs.end(), {d.grid, d.component});
   dofs[2 * 8 + 1] = 2; // row 8 was (20, 3): now a second (20, 2)
   ASSERT_NO_FATAL_FAILURE(replaceDataset(broken_, kArm + "/dofs", {25, 2}, dofs));
-  expectRefused(kArm + "/dofs", "row 8 (20, 2): the DOF is listed twice");
+  expectRefused(kArm + "/dofs", "row 8: dof (20, 2) is listed twice");
 }
 
 TEST_F(DatabaseCorruption, ComponentOutOfRangeIsNamed) {
@@ -300,7 +300,7 @@ TEST_F(DatabaseCorruption, ScalarPointThatIsAGridIsNamed) {
   for (const Dof& d : makeArm().dofs) dofs.insert(dofs.end(), {d.grid, d.component});
   dofs[2 * 24] = 40; // the scalar point (99, 0) becomes (40, 0)
   ASSERT_NO_FATAL_FAILURE(replaceDataset(broken_, kArm + "/dofs", {25, 2}, dofs));
-  expectRefused(kArm + "/dofs", "row 24 (40, 0): scalar point (component 0) id is also a grid");
+  expectRefused(kArm + "/dofs", "row 24: dof (40, 0): scalar point id is also a node");
 }
 
 TEST_F(DatabaseCorruption, DatasetWithoutStoredDataIsNamed) {
