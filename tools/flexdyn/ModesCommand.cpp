@@ -1,11 +1,12 @@
 // flexdyn modes DECK --out DB.h5 --component NAME [...]: real modes of a deck into the modal
 // database (DESIGN.md "CLI"); --export-matrices writes the a-set K, M, K_G as Matrix Market.
-#include "DeckInput.hpp"
 #include "AtomicOutput.hpp"
+#include "DeckInput.hpp"
 #include "MatrixExport.hpp"
 #include "ModeEngine.hpp"
 #include "ModeTable.hpp"
 #include "Options.hpp"
+#include "OutputLock.hpp"
 #include "SpinArguments.hpp"
 
 #include "fem/ConstrainedSystem.hpp"
@@ -133,7 +134,8 @@ int runModes(const std::vector<std::string>& args) {
       "fmax", po::value<double>(), "every mode below this frequency [Hz]")(
       "band", po::value<std::string>(),
       "modes in F1,F2 [Hz]")("spc", po::value<int>(), "SPC set (default: the deck's SPC = n)")(
-      "mpc", po::value<int>(), "MPC set to apply (default: the deck's MPC = n; an MPCADD set may be given)")(
+      "mpc", po::value<int>(),
+      "MPC set to apply (default: the deck's MPC = n; an MPCADD set may be given)")(
       "interface", po::value<int>(), "clamp this grid: a cantilever component")(
       "normalize", po::value<std::string>()->default_value("mass"),
       "mass | max | grid:GID,C (unit value at a DOF, basic axes)")(
@@ -293,6 +295,7 @@ int runModes(const std::vector<std::string>& args) {
   }
 
   const std::filesystem::path out = vm["out"].as<std::string>();
+  const OutputLock lock(out); // another writer's components are read after it is done
   const bool existed = std::filesystem::exists(out);
   try {
     synth::ModalDatabase db = synth::ModalDatabase::openOrCreate(out, c.units);

@@ -2,6 +2,7 @@
 // (report Table 2) and mode selection (Table 6), written to the component's participation/ and
 // selection/ groups (docs/schema.md) by an atomic database write.
 #include "Options.hpp"
+#include "OutputLock.hpp"
 #include "ParticipationTable.hpp"
 
 #include "synth/ModalDatabase.hpp"
@@ -130,6 +131,7 @@ int runSelect(const std::vector<std::string>& args) {
   }
 
   const std::string dbPath = vm["db"].as<std::string>();
+  const OutputLock lock(dbPath); // the component is read and written back under it
   synth::ModalDatabase db = synth::ModalDatabase::open(dbPath);
   const std::string name = vm["component"].as<std::string>();
   if (!db.hasComponent(name))
