@@ -227,6 +227,12 @@ void ResultsWriter::remove(const std::string& path) {
               "cannot remove it");
 }
 
+void ResultsWriter::removeRootAttribute(const std::string& name) {
+  if (h5::hasAttribute(impl_->file, name))
+    h5::check(H5Adelete(impl_->file.id(), name.c_str()), impl_->file.at,
+              "cannot remove the attribute " + name);
+}
+
 std::size_t ResultsWriter::rowCount(std::size_t dataset) const {
   return static_cast<std::size_t>(impl_->growing.at(dataset).rows);
 }

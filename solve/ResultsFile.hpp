@@ -71,6 +71,8 @@ public:
                  const std::vector<std::uint64_t>& dims);
   /// Removes the dataset or group at `path`, if there is one.
   void remove(const std::string& path);
+  /// Removes the attribute `name` of the root group, if it has one.
+  void removeRootAttribute(const std::string& name);
 
   /// Scalar attribute on the group or dataset at `path` ("/" for the root); replaces one of the
   /// same name.

@@ -382,6 +382,7 @@ SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
   m.buffered.resize(m.defs.size());
   m.written = rows;
   m.w.remove("/control/events"); // written again, whole, at the end
+  for (const char* stale : {"status_message", "failure_time"}) m.w.removeRootAttribute(stale);
   m.w.attribute("/", "status", std::string("running"));
   m.w.attribute("/", "resumed_at", from.time);
   m.w.flush();

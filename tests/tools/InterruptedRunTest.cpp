@@ -94,11 +94,14 @@ protected:
       const auto delay = std::chrono::microseconds(
           static_cast<long>(std::uniform_real_distribution<double>(0.0, longest)(random)));
       const int status = signalAfter(scenario, "cut.h5", SIGINT, delay);
-      ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-      if (WEXITSTATUS(status) == 0) { // finished first
+      const bool done =
+          fs::exists(dir_ / "cut.h5") && ResultsReader(dir_ / "cut.h5").status() == "complete";
+      // Finished first: exited, or took the signal on its way out (the guard gone).
+      if (done && (WIFSIGNALED(status) || WEXITSTATUS(status) == 0)) {
         longest *= 0.7;
         continue;
       }
+      ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
       ASSERT_EQ(WEXITSTATUS(status), 128 + SIGINT) << slurp(dir_ / "cut.h5.err");
       ++interrupted;
       const double tStop = ResultsReader(dir_ / "cut.h5").time().back();

@@ -1,5 +1,4 @@
 #include "AtomicOutput.hpp"
-#include "OutputLock.hpp"
 
 #include <random>
 #include <stdexcept>
@@ -14,7 +13,6 @@ void writeAtomically(const fs::path& target,
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(dir))
     throw std::runtime_error(target.string() + ": directory " + dir.string() + " does not exist");
-  const OutputLock lock(target); // one writer at a time
   std::random_device rd;
   const fs::path tmp =
       dir / ("." + target.filename().string() + ".tmp-" + std::to_string(rd() % 1000000));

@@ -1,6 +1,7 @@
 #pragma once
-// Serialises flexdyn processes that write the same file: an exclusive advisory lock (flock) on
-// ".<name>.lock" beside it, held while alive. A second writer waits for the first, and says so
+// Serialises flexdyn processes that write the same file (a modal database in `modes` and
+// `select`, the results of `simulate`): an exclusive advisory lock (flock) on ".<name>.lock"
+// beside it, held while alive. A second writer waits for the first, and says so
 // on stderr, instead of racing it: two `modes` runs adding components to one database would
 // otherwise each write the database as they read it, and the last rename would drop the other's
 // component. The lock file stays (removing it would let a waiting writer lock a file that a new

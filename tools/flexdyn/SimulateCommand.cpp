@@ -5,6 +5,7 @@
 #include "AtomicOutput.hpp"
 #include "InterruptSignals.hpp"
 #include "Options.hpp"
+#include "OutputLock.hpp"
 
 #include "solve/ResultsReader.hpp"
 #include "solve/Scenario.hpp"
@@ -118,6 +119,7 @@ int runSimulate(const std::vector<std::string>& args) {
   setup.options.resume = from;
   setup.options.checkpointInterval = every;
   solve::SimulationResult res, listed; // listed: the summary listing's outputs only
+  const OutputLock lock(out); // a second run, or resume, into the same file waits for this one
   writeAtomically(out, [&](const std::filesystem::path& tmp) {
     std::optional<solve::SimulationResultsFile> made;
     if (resume) {
