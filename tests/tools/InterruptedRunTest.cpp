@@ -41,22 +41,22 @@ protected:
                        "--nmodes 10 --interface 1 --normalize grid:41,2 -q",
                    dir_);
     ASSERT_EQ(r.status, 0) << r.err;
-    // The Table 3 scenario by Newmark, long enough (10^6 steps, seconds) to be stopped.
+    // The Table 3 scenario by Newmark, long enough (5 10^6 steps, seconds) to be stopped.
     std::string text = slurp(src / "data/scenarios/table3_simulate.toml");
     text = std::regex_replace(text, std::regex("integrator = \"adams\""),
                               "integrator = \"newmark\"\nstep = 2e-5");
     text = std::regex_replace(text, std::regex("summary_interval = 1.0"), "");
     std::ofstream(dir_ / "long.toml")
-        << std::regex_replace(text, std::regex("duration = 2.0"), "duration = 20.0");
+        << std::regex_replace(text, std::regex("duration = 2.0"), "duration = 100.0");
     base_ = text;
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
-  /// Starts `flexdyn simulate SCENARIO --out OUT` (a fresh OUT), waits until it streams to its
-  /// temporary (it is integrating), sends `signal` after `delay` and returns the wait status.
+  /// Starts `flexdyn simulate SCENARIO --out OUT`, waits until it streams to its temporary (it
+  /// is integrating), sends `signal` after `delay` and returns the wait status (or the exit
+  /// status of a run that ended first).
   static int signalAfter(const std::string& scenario, const std::string& out, int signal,
                          std::chrono::microseconds delay) {
-    fs::remove(dir_ / out);
     const pid_t pid = fork();
     if (pid == 0) {
       if (chdir(dir_.c_str()) != 0) _exit(127);
@@ -69,14 +69,16 @@ protected:
     const auto streaming = [&] {
       for (const auto& e : fs::directory_iterator(dir_))
         if (e.path().filename().string().rfind("." + out + ".tmp-", 0) == 0) return true;
-      return fs::exists(dir_ / out); // done already
+      return false;
     };
+    int status = 0;
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < until && !streaming())
+    while (std::chrono::steady_clock::now() < until && !streaming()) {
+      if (waitpid(pid, &status, WNOHANG) == pid) return status; // ended first
       std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     std::this_thread::sleep_for(delay);
     kill(pid, signal);
-    int status = 0;
     waitpid(pid, &status, 0);
     return status;
   }
@@ -93,6 +95,7 @@ protected:
     for (int attempt = 0; attempt < 60 && interrupted < 20; ++attempt) {
       const auto delay = std::chrono::microseconds(
           static_cast<long>(std::uniform_real_distribution<double>(0.0, longest)(random)));
+      fs::remove(dir_ / "cut.h5");
       const int status = signalAfter(scenario, "cut.h5", SIGINT, delay);
       const bool done =
           fs::exists(dir_ / "cut.h5") && ResultsReader(dir_ / "cut.h5").status() == "complete";
@@ -115,27 +118,10 @@ protected:
     flexdyn::test::expectNoTemporaries(dir_);
   }
 
-  /// Starts `flexdyn simulate long.toml --out OUT`, waits until it reports progress below 100 %
-  /// (it is integrating), sends `signal` and returns the raw wait status.
+  /// Starts `flexdyn simulate long.toml --out OUT` (seconds of work), sends `signal` 0.3 s after
+  /// it starts streaming, and returns the raw wait status.
   static int runAndSignal(const std::string& out, int signal) {
-    const fs::path err = dir_ / (out + ".err");
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (chdir(dir_.c_str()) != 0) _exit(127);
-      const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 2);
-      execl(FLEXDYN_BINARY, FLEXDYN_BINARY, "simulate", "long.toml", "--out", out.c_str(),
-            static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < until &&
-           !std::regex_search(slurp(err), std::regex(" [0-9]{1,2}%  t = ")))
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    kill(pid, signal);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return status;
+    return signalAfter("long.toml", out, signal, std::chrono::milliseconds(300));
   }
 
   /// The results' datasets (not the checkpoint an interrupted run keeps).
@@ -177,7 +163,7 @@ TEST_F(InterruptedRun, SigintKeepsEveryOutputUpToTheStopBitForBit) {
   EXPECT_EQ(cut.status(), "interrupted");
   const double tStop = cut.time().back();
   EXPECT_GT(tStop, 0.0);
-  EXPECT_LT(tStop, 20.0);
+  EXPECT_LT(tStop, 100.0);
   EXPECT_NE(cut.incompleteWarning().find("results end at t = "), std::string::npos);
 
   // The uninterrupted run to the same time: the same rows, bit for bit.
