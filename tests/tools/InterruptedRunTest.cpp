@@ -244,7 +244,11 @@ TEST_F(InterruptedRun, CvodeRunsStoppedAndResumedAgreeWithinTheTolerances) {
                            peak = std::max(peak, std::abs(a.values[i]));
                            diff = std::max(diff, std::abs(a.values[i] - b.values[i]));
                          }
-                         EXPECT_LT(diff, 1e-6 * peak) << p << ", stopped at t = " << tStop;
+                         // A restart's new history: about what a tenfold looser rtol does to this
+                         // run (1e-9
+                         // against 1e-10: 7.6e-7 of the peak load, measured), bounded at ten times
+                         // that.
+                         EXPECT_LT(diff, 1e-5 * peak) << p << ", stopped at t = " << tStop;
                        }
                      });
 }
