@@ -207,7 +207,8 @@ void ResultsWriter::overwrite(const std::string& path, const std::vector<double>
     h5::Handle space(h5::check(H5Dget_space(ds.id()), ds.at, "cannot get its space"), H5Sclose);
     std::vector<hsize_t> have(static_cast<std::size_t>(
         h5::check(H5Sget_simple_extent_ndims(space.get()), ds.at, "cannot get its rank")));
-    H5Sget_simple_extent_dims(space.get(), have.data(), nullptr);
+    h5::check(H5Sget_simple_extent_dims(space.get(), have.data(), nullptr), ds.at,
+              "cannot get its dims");
     if (have == want) {
       h5::check(H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
                 ds.at, "cannot overwrite the dataset");
@@ -227,10 +228,18 @@ void ResultsWriter::remove(const std::string& path) {
               "cannot remove it");
 }
 
+namespace {
+
+/// Deletes the attribute `name` of `o`, if it has one.
+void dropAttribute(const h5::Object& o, const std::string& name) {
+  if (h5::hasAttribute(o, name))
+    h5::check(H5Adelete(o.id(), name.c_str()), o.at, "cannot remove the attribute " + name);
+}
+
+} // namespace
+
 void ResultsWriter::removeRootAttribute(const std::string& name) {
-  if (h5::hasAttribute(impl_->file, name))
-    h5::check(H5Adelete(impl_->file.id(), name.c_str()), impl_->file.at,
-              "cannot remove the attribute " + name);
+  dropAttribute(impl_->file, name);
 }
 
 std::size_t ResultsWriter::rowCount(std::size_t dataset) const {
@@ -241,8 +250,7 @@ namespace {
 
 /// Writes the attribute `name` of `o`, replacing one of that name.
 template <class V> void replaceAttribute(const h5::Object& o, const std::string& name, const V& v) {
-  if (h5::hasAttribute(o, name))
-    h5::check(H5Adelete(o.id(), name.c_str()), o.at, "cannot replace the attribute " + name);
+  dropAttribute(o, name);
   h5::writeAttribute(o, name, v);
 }
 

@@ -666,7 +666,7 @@ std::vector<double> outputTimes(const SimulationOptions& o, const Eigen::VectorX
     throw std::invalid_argument("initial state: wrong size or non-finite");
   if (o.checkpointInterval < 0 || !std::isfinite(o.checkpointInterval))
     throw std::invalid_argument("the checkpoint interval must be >= 0");
-  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+  const double dt = printInterval(o);
   const auto nOut = static_cast<long>(std::floor(o.duration / dt * (1 + 1e-12)));
   std::vector<double> times;
   for (long k = 0; k <= nOut; ++k) times.push_back(static_cast<double>(k) * dt);

@@ -90,6 +90,11 @@ struct SimulationOptions {
   std::function<std::string(Eigen::Index i)> stateName;
 };
 
+/// The print interval: outputInterval, or a hundredth of the duration when it is 0.
+inline double printInterval(const SimulationOptions& o) {
+  return o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+}
+
 enum class SimulationStatus { Success, IntegratorFailure, SingularMass, NonFinite, Interrupted };
 const char* toString(SimulationStatus s);
 

@@ -302,7 +302,6 @@ struct SimulationResultsFile::Impl {
   std::vector<std::vector<double>> buffered; // each series' rows not yet written
   std::vector<double> times;                 // their times
   std::vector<double> row;                   // work
-  std::size_t written = 0;
 
   Impl(const std::filesystem::path& file, const SimulationSetup& s, bool append = false)
       : setup(s), w(file.string(), file, append), defs(simulationSeriesDefinitions(s)) {}
@@ -313,7 +312,6 @@ struct SimulationResultsFile::Impl {
       w.appendRows(ids[i], buffered[i].data(), times.size());
       buffered[i].clear();
     }
-    written += times.size();
     times.clear();
     w.flush();
   }
@@ -325,7 +323,7 @@ SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
     : impl_(std::make_unique<Impl>(file, setup)) {
   ResultsWriter& w = impl_->w;
   const SimulationOptions& o = setup.options;
-  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+  const double dt = printInterval(o);
   const auto chunk =
       static_cast<std::size_t>(std::clamp(o.duration / dt + 2.0, 1.0, double(kFlushRows)));
   impl_->timeId = w.growingDataset("/time", 0, chunk, setup.units.time);
@@ -380,7 +378,6 @@ SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
   m.timeId = m.w.reopenGrowing("/time", rows);
   for (const SeriesDefinition& d : m.defs) m.ids.push_back(m.w.reopenGrowing(d.path, rows));
   m.buffered.resize(m.defs.size());
-  m.written = rows;
   m.w.remove("/control/events"); // written again, whole, at the end
   for (const char* stale : {"status_message", "failure_time"}) m.w.removeRootAttribute(stale);
   m.w.attribute("/", "status", std::string("running"));
@@ -393,9 +390,9 @@ SimulationResultsFile::~SimulationResultsFile() = default;
 void SimulationResultsFile::checkpoint(const Checkpoint& c) {
   Impl& m = *impl_;
   m.flushRows();
-  if (m.written != static_cast<std::size_t>(c.output) + 1)
+  if (rows() != static_cast<std::size_t>(c.output) + 1)
     throw std::logic_error("checkpoint at output " + std::to_string(c.output) + " with " +
-                           std::to_string(m.written) + " outputs written");
+                           std::to_string(rows()) + " outputs written");
   ResultsWriter& w = m.w;
   w.overwrite("/checkpoint/counters",
               {c.time, static_cast<double>(c.output), static_cast<double>(c.steps),
@@ -451,7 +448,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
 }
 
 std::size_t SimulationResultsFile::rows() const {
-  return impl_->written + impl_->times.size();
+  return impl_->w.rowCount(impl_->timeId) + impl_->times.size();
 }
 
 std::string SimulationResultsFile::append(double t, const Eigen::VectorXd& y, const Snapshot& s) {

@@ -110,7 +110,7 @@ void writeSpinningListing(std::ostream& out, const SimulationSetup& setup,
 bool summaryListed(const SimulationOptions& o, double t, double interval) {
   if (t == 0) return true;
   if (!(interval > 0)) return false;
-  const double dt = o.outputInterval > 0 ? o.outputInterval : o.duration / 100.0;
+  const double dt = printInterval(o);
   return std::abs(t - interval * std::round(t / interval)) <= 0.5 * dt;
 }
 
