@@ -42,6 +42,10 @@ struct MappedLoad {
 struct Schedule {
   long steps = 0, stride = 1, outputs = 0;
   bool isOutput(long n) const { return n % stride == 0 || n == steps; }
+  /// Outputs at steps 0..n.
+  long outputsThrough(long n) const {
+    return n / stride + 1 + (n == steps && n % stride != 0 ? 1 : 0);
+  }
 };
 
 Schedule schedule(const TransientOptions& o) {
@@ -61,7 +65,7 @@ Schedule schedule(const TransientOptions& o) {
       throw TransientInputError("output interval " + fmt(o.outputInterval) +
                                 " is not a whole number of time steps dt = " + fmt(o.dt));
   }
-  s.outputs = s.steps / s.stride + 1 + (s.steps % s.stride != 0 ? 1 : 0);
+  s.outputs = s.outputsThrough(s.steps);
   if (s.outputs > 10'000'000)
     throw TransientInputError(std::to_string(s.outputs) +
                               " outputs (more than 10^7): give a longer output interval");
@@ -75,6 +79,26 @@ SparseMatrix selectRows(const SparseMatrix& A, const std::vector<int>& rows) {
   SparseMatrix S(static_cast<int>(rows.size()), A.rows());
   S.setFromTriplets(t.begin(), t.end());
   return S * A;
+}
+
+/// "grid 21 component 2", or "scalar point 101".
+std::string dofName(const fem::Dof& d) {
+  return d.component == 0
+             ? "scalar point " + std::to_string(d.grid)
+             : "grid " + std::to_string(d.grid) + " component " + std::to_string(d.component);
+}
+
+/// A state to resume from that fits this run (else TransientInputError).
+void checkResumable(const TransientState& st, const Schedule& sched, int na) {
+  for (const Eigen::VectorXd* x : {&st.u, &st.v, &st.a, &st.f})
+    if (x->size() != na || !x->allFinite())
+      throw TransientInputError("the state to resume from has " + std::to_string(st.u.size()) +
+                                " DOFs or non-finite values; the model has " + std::to_string(na) +
+                                " a-set DOFs");
+  if (st.step < 0 || st.step >= sched.steps || st.outputs != sched.outputsThrough(st.step))
+    throw TransientInputError("the state to resume from (step " + std::to_string(st.step) + ", " +
+                              std::to_string(st.outputs) + " outputs) is not a step of " +
+                              "this run (" + std::to_string(sched.steps) + " steps)");
 }
 
 } // namespace
@@ -91,6 +115,8 @@ const char* toString(TransientStatus status) {
     return "factorization failed";
   case TransientStatus::NonFinite:
     return "non-finite solution";
+  case TransientStatus::Interrupted:
+    return "interrupted";
   }
   return "unknown";
 }
@@ -100,8 +126,13 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
                                      const std::vector<NodalLoad>& loads,
                                      const TransientOptions& options) {
   const Schedule sched = schedule(options);
-  const long nt = sched.outputs;
+  TransientSink* const sink = options.sink;
+  const TransientState* const from = options.resume;
+  // Rows held in the result: none with a sink, the outputs after the resumed state without.
+  const long nt = sink ? 0 : sched.outputs - (from ? from->outputs : 0);
   TransientResult res;
+  res.totalSteps = sched.steps;
+  res.totalOutputs = sched.outputs;
 
   // Integrator parameters.
   double alpha = 0.0, beta = options.beta, gamma = options.gamma;
@@ -218,6 +249,7 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
   const int nSp = static_cast<int>(res.scalarPointIds.size()), sp0 = g.dofs.gridDofCount();
   const int nEl = beams->size();
   const int nSpc = static_cast<int>(spcRows.size());
+  if (from) checkResumable(*from, sched, na);
   res.time.reserve(nt);
   res.displacement.resize(static_cast<size_t>(nt) * nOutGrids * 6);
   res.velocity.resize(res.displacement.size());
@@ -229,6 +261,12 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
   res.spcForces.resize(static_cast<size_t>(nt) * nSpc);
   res.kineticEnergy.reserve(nt);
   res.strainEnergy.reserve(nt);
+  // A sink's rows: one output, rewritten at each.
+  const auto sinkRow = [&](size_t n) { return std::vector<double>(sink ? n : 0); };
+  std::vector<double> rowDisp = sinkRow(nOutGrids * 6), rowVel = sinkRow(nOutGrids * 6),
+                      rowAcc = sinkRow(nOutGrids * 6), rowSpDisp = sinkRow(nSp),
+                      rowSpVel = sinkRow(nSp), rowSpAcc = sinkRow(nSp),
+                      rowEl = sinkRow(static_cast<size_t>(nEl) * 12), rowSpc = sinkRow(nSpc);
 
   // Effective stiffness K_eff = s (K - σ M), see the header; with dampers K_eff itself.
   const double dt = options.dt;
@@ -272,19 +310,26 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     }
   };
 
-  // Initial acceleration: M a0 = f0 - K u0 - C v0, exactly when M factorises; else the
-  // regularised (M + (1+α)γΔt C + (1+α)βΔt² K) a0 = r0, i.e. a0 = c0 K_eff⁻¹ r0 (massless DOFs
-  // get the statically consistent a0, massed ones an O(Δt²) error).
-  loadsAt(0.0, fa, fc);
-  Kp.noalias() = K * u;
-  Mq.noalias() = M * v;
-  work.noalias() = K * v;
-  rhs = fa - Kp - aR * Mq - bR * work;
-  if (hasB) {
-    Bz.noalias() = B * v;
-    rhs -= Bz;
-  }
-  {
+  long first = 0; // steps done before the loop
+  if (from) {
+    u = from->u;
+    v = from->v;
+    acc = from->a;
+    fa = from->f;
+    first = from->step;
+  } else {
+    // Initial acceleration: M a0 = f0 - K u0 - C v0, exactly when M factorises; else the
+    // regularised (M + (1+α)γΔt C + (1+α)βΔt² K) a0 = r0, i.e. a0 = c0 K_eff⁻¹ r0 (massless DOFs
+    // get the statically consistent a0, massed ones an O(Δt²) error).
+    loadsAt(0.0, fa, fc);
+    Kp.noalias() = K * u;
+    Mq.noalias() = M * v;
+    work.noalias() = K * v;
+    rhs = fa - Kp - aR * Mq - bR * work;
+    if (hasB) {
+      Bz.noalias() = B * v;
+      rhs -= Bz;
+    }
     eig::ShiftInvertOperator mass(M, K); // factor M - 0 K
     if (mass.setShift(0.0, eig::FactorKind::Cholesky) == eig::FactorStatus::Success) {
       mass.performOp(rhs.data(), acc.data());
@@ -295,43 +340,81 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     }
   }
   fPrev = fa;
+  res.steps = first;
+  if (sink) sink->start(res);
 
-  long outRow = 0;
-  auto record = [&](double t) {
+  long outRow = 0, outputs = from ? from->outputs : 0; // rows held; outputs made
+  double lastOutput = // the time of the last output made (output times are k dt)
+      from ? static_cast<double>(from->step / sched.stride * sched.stride) * dt : 0.0;
+  auto record = [&](long step, double t) {
+    const size_t g6 = static_cast<size_t>(outRow) * nOutGrids * 6,
+                 gs = static_cast<size_t>(outRow) * nSp;
+    double* const d = sink ? rowDisp.data() : res.displacement.data() + g6;
+    double* const dv = sink ? rowVel.data() : res.velocity.data() + g6;
+    double* const da = sink ? rowAcc.data() : res.acceleration.data() + g6;
+    double* const sd = sink ? rowSpDisp.data() : res.scalarDisplacement.data() + gs;
+    double* const sv = sink ? rowSpVel.data() : res.scalarVelocity.data() + gs;
+    double* const sa = sink ? rowSpAcc.data() : res.scalarAcceleration.data() + gs;
+    double* const el =
+        sink ? rowEl.data() : res.elementForces.data() + static_cast<size_t>(outRow) * nEl * 12;
+    double* const sc =
+        sink ? rowSpc.data() : res.spcForces.data() + static_cast<size_t>(outRow) * nSpc;
     ug.noalias() = a.T * u;
     vg.noalias() = a.T * v;
     ag.noalias() = a.T * acc;
     for (int i = 0; i < nOutGrids; ++i)
       for (int c = 0; c < 6; ++c) {
-        const size_t o = (static_cast<size_t>(outRow) * nOutGrids + i) * 6 + c;
-        res.displacement[o] = ug[gridIndex[i] + c];
-        res.velocity[o] = vg[gridIndex[i] + c];
-        res.acceleration[o] = ag[gridIndex[i] + c];
+        d[i * 6 + c] = ug[gridIndex[i] + c];
+        dv[i * 6 + c] = vg[gridIndex[i] + c];
+        da[i * 6 + c] = ag[gridIndex[i] + c];
       }
     for (int i = 0; i < nSp; ++i) {
-      const size_t o = static_cast<size_t>(outRow) * nSp + i;
-      res.scalarDisplacement[o] = ug[sp0 + i];
-      res.scalarVelocity[o] = vg[sp0 + i];
-      res.scalarAcceleration[o] = ag[sp0 + i];
+      sd[i] = ug[sp0 + i];
+      sv[i] = vg[sp0 + i];
+      sa[i] = ag[sp0 + i];
     }
-    if (nEl > 0)
-      beams->recover(ug, res.elementForces.data() + static_cast<size_t>(outRow) * nEl * 12);
+    if (nEl > 0) beams->recover(ug, el);
     if (nSpc > 0) {
       // r_c = K_ca u + C_ca v + M_ca a - f_c
       rc.noalias() = Kca * u;
       rc.noalias() += Cca * v;
       rc.noalias() += Mca * acc;
       rc -= fc;
-      std::copy(rc.data(), rc.data() + nSpc, res.spcForces.data() + outRow * nSpc);
+      std::copy(rc.data(), rc.data() + nSpc, sc);
     }
     Kp.noalias() = K * u;
     Mq.noalias() = M * v;
-    res.strainEnergy.push_back(0.5 * u.dot(Kp));
-    res.kineticEnergy.push_back(0.5 * v.dot(Mq));
-    res.time.push_back(t);
-    ++outRow;
+    const double strain = 0.5 * u.dot(Kp), kinetic = 0.5 * v.dot(Mq);
+    if (sink) {
+      sink->output({step, t, d, dv, da, sd, sv, sa, el, sc, kinetic, strain});
+    } else {
+      res.strainEnergy.push_back(strain);
+      res.kineticEnergy.push_back(kinetic);
+      res.time.push_back(t);
+      ++outRow;
+    }
+    ++outputs;
+    lastOutput = t;
   };
-  record(0.0);
+  if (!from) record(0, 0.0);
+
+  // Checkpoints: the state after a step, copied into preallocated vectors.
+  TransientState state{0, 0, 0.0, u, v, acc, fPrev};
+  const auto checkpoint = [&](long step, double t) {
+    if (!sink) return;
+    state.step = step;
+    state.outputs = outputs;
+    state.time = t;
+    state.u = u;
+    state.v = v;
+    state.a = acc;
+    state.f = fPrev;
+    sink->checkpoint(state);
+  };
+  const long checkpointEvery =
+      options.checkpointInterval > 0.0
+          ? std::max<long>(1, static_cast<long>(std::ceil(options.checkpointInterval / dt - 1e-9)))
+          : 0;
 
   // Constants of the right-hand side (header):
   //   r = f_α - K p - M q,  p = u + b_R v - (1+α) b_R w,  q = a_R v - c2 v - c3 a - (1+α) a_R w,
@@ -340,7 +423,7 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
   const double wv = gamma / beta, wa = -dt * (1.0 - gamma / (2.0 * beta));
   const long progressEvery = std::max<long>(1, sched.steps / 20);
   const auto loopStart = Clock::now();
-  for (long n = 0; n < sched.steps; ++n) {
+  for (long n = first; n < sched.steps; ++n) {
     const double t1 = static_cast<double>(n + 1) * dt;
     loadsAt(t1, fa, fc);
     work = wv * v + wa * acc;
@@ -357,10 +440,13 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     keff.performOp(rhs.data(), du.data());
     du *= 1.0 / s;
     if (!du.allFinite()) {
+      Eigen::Index bad = 0;
+      while (std::isfinite(du[bad])) ++bad;
       res.status = TransientStatus::NonFinite;
+      res.stopTime = t1;
       res.message = "non-finite displacement at step " + std::to_string(n + 1) +
-                    " (t = " + fmt(t1) +
-                    "): stopped; the last finite output is at t = " + fmt(res.time.back());
+                    " (t = " + fmt(t1) + ") at " + dofName(a.dofs[static_cast<size_t>(bad)]) +
+                    ": stopped; the last finite output is at t = " + fmt(lastOutput);
       break;
     }
     // a_{n+1} = c0 Δu - c2 v_n - c3 a_n;  v_{n+1} = v_n + Δt((1-γ) a_n + γ a_{n+1})
@@ -370,10 +456,20 @@ TransientResult solveDirectTransient(const fem::Model& model, const fem::Structu
     u += du;
     fPrev = fa;
     res.steps = n + 1;
-    if (sched.isOutput(n + 1)) record(t1);
+    if (sched.isOutput(n + 1)) record(n + 1, t1);
     if (options.afterStep) options.afterStep(n + 1);
     if (options.progress && ((n + 1) % progressEvery == 0 || n + 1 == sched.steps))
       options.progress({n + 1, sched.steps, t1});
+    if (n + 1 == sched.steps) break; // done: neither interrupted nor checkpointed
+    if (options.interrupt && *options.interrupt) {
+      res.status = TransientStatus::Interrupted;
+      res.stopTime = t1;
+      res.message = "interrupted at step " + std::to_string(n + 1) + " (t = " + fmt(t1) +
+                    "); the last output is at t = " + fmt(lastOutput);
+      checkpoint(n + 1, t1);
+      break;
+    }
+    if (checkpointEvery > 0 && (n + 1) % checkpointEvery == 0) checkpoint(n + 1, t1);
   }
   res.loopSeconds = secondsSince(loopStart);
 

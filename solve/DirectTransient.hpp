@@ -23,12 +23,18 @@
 // The time loop allocates nothing: all vectors are preallocated, the factor solves into a
 // preallocated buffer, output arrays are sized before the loop (TransientOptions::afterStep
 // lets a test count allocations).
+//
+// Long runs stream: with TransientOptions::sink each output goes to the sink (a results file,
+// solve/TransientResultsFile.hpp) instead of the result, which then holds no history. The run
+// polls an interrupt flag after every step, hands the sink checkpoints of the integrator's state
+// (u, v, a, the load of the last step and the counters) and continues from one bit for bit.
 
 #include "fem/ConstrainedSystem.hpp"
 #include "fem/Model.hpp"
 #include "solve/ForceHistory.hpp"
 
 #include <Eigen/Dense>
+#include <csignal>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -59,6 +65,44 @@ struct TransientProgress {
   double time = 0;
 };
 
+/// The integrator's state after `step` steps (time step·dt), with `outputs` outputs made: what
+/// a run continues from bit for bit (TransientOptions::resume).
+struct TransientState {
+  long step = 0, outputs = 0;
+  double time = 0;
+  Eigen::VectorXd u, v, a; ///< a-set displacement, velocity, acceleration
+  Eigen::VectorXd f;       ///< a-set load at `time` (HHT's f_n)
+};
+
+/// One output as a sink sees it: views of the solver's rows, valid during the call.
+struct TransientOutput {
+  long step = 0;
+  double time = 0;
+  const double* displacement = nullptr; ///< [n_grids, 6], CD frames; velocity, acceleration alike
+  const double* velocity = nullptr;
+  const double* acceleration = nullptr;
+  const double* scalarDisplacement = nullptr; ///< [n_sp]; velocity, acceleration alike
+  const double* scalarVelocity = nullptr;
+  const double* scalarAcceleration = nullptr;
+  const double* elementForces = nullptr; ///< [n_el, 12]
+  const double* spcForces = nullptr;     ///< [n_spc]
+  double kineticEnergy = 0, strainEnergy = 0;
+};
+
+struct TransientResult;
+
+/// Where a streaming run puts its outputs (TransientOptions::sink), in order.
+class TransientSink {
+public:
+  virtual ~TransientSink() = default;
+  /// Once, before the first output: what the run outputs and its parameters (no rows).
+  virtual void start(const TransientResult& run) = 0;
+  /// Each output in turn.
+  virtual void output(const TransientOutput& out) = 0;
+  /// The state after the outputs given so far, to continue from.
+  virtual void checkpoint(const TransientState& state) = 0;
+};
+
 struct TransientOptions {
   double dt = 0;       ///< time step (> 0)
   double duration = 0; ///< end time; ceil(duration/dt) steps from t = 0
@@ -74,12 +118,24 @@ struct TransientOptions {
   Eigen::VectorXd u0, v0;      ///< a-set initial conditions (empty: zero)
   std::function<void(const TransientProgress&)> progress; ///< every ~5% of the steps
   std::function<void(long step)> afterStep;               ///< after every step (diagnostics)
+  /// Outputs go here instead of the result's history (which then stays empty).
+  TransientSink* sink = nullptr;
+  /// Set (non-zero) by a signal handler: the run stops after the step it is in, with status
+  /// Interrupted and a checkpoint there.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
+  /// A checkpoint to the sink every this much simulated time, rounded up to whole steps (0: only
+  /// at an interruption).
+  double checkpointInterval = 0;
+  /// Continues from this state (same model, loads and options) instead of from t = 0: the outputs
+  /// after it, as the run that made it would have made them.
+  const TransientState* resume = nullptr;
 };
 
 enum class TransientStatus {
   Success,
   FactorizationFailed, ///< CHOLMOD could not factorise K_eff (message has the reason)
-  NonFinite,           ///< NaN/Inf in the solution: stopped, message names step and time
+  NonFinite,           ///< NaN/Inf in the solution: stopped, message names step, time and DOF
+  Interrupted,         ///< TransientOptions::interrupt was set: stopped after a step, checkpointed
 };
 const char* toString(TransientStatus status);
 
@@ -88,8 +144,10 @@ const char* toString(TransientStatus status);
 struct TransientResult {
   TransientStatus status = TransientStatus::Success;
   std::string message; ///< empty on success
+  double stopTime = 0; ///< NonFinite, Interrupted: the time of the step that failed or was last
 
-  std::vector<double> time; ///< [nt] output times (only steps completed before a failure)
+  std::vector<double> time; ///< [nt] output times (only steps completed before a failure; none
+                            ///< with a sink)
   std::vector<int> gridIds;
   std::vector<double> displacement, velocity, acceleration; ///< [nt, n_grids, 6], CD frames
   std::vector<int> scalarPointIds; ///< every scalar point, ascending (empty without SPOINTs)
@@ -101,7 +159,8 @@ struct TransientResult {
   std::vector<double> kineticEnergy, strainEnergy; ///< [nt]: ½ vᵀMv, ½ uᵀKu (a-set)
 
   // What was done.
-  long steps = 0;                        ///< steps integrated
+  long steps = 0;                        ///< steps integrated (from t = 0, a resumed run's too)
+  long totalSteps = 0, totalOutputs = 0; ///< of the whole run, to its duration
   double beta = 0, gamma = 0, alpha = 0; ///< integrator parameters used
   double shift = 0, scale = 0;           ///< K_eff = scale (K - shift M); B ≠ 0: 0 and 1
   bool viscousDampers = false;           ///< B ≠ 0: K_eff formed with C = B + a_R M + b_R K

@@ -63,9 +63,12 @@ h5::Object openOnDisk(const std::string& label, const std::filesystem::path& pat
 /// A dataset that grows by rows.
 struct Growing {
   h5::Object dataset;
-  std::size_t columns; // 0: one-dimensional
+  std::vector<hsize_t> rowShape; // empty: one-dimensional
   hsize_t rows = 0;
 };
+
+/// Rank of a growing dataset: its rows, then the row shape.
+constexpr int kMaxGrowingRank = 3;
 
 } // namespace
 
@@ -140,12 +143,26 @@ void ResultsWriter::dataset(const std::string& path, const std::vector<std::int6
 
 std::size_t ResultsWriter::growingDataset(const std::string& path, std::size_t columns,
                                           std::size_t chunkRows, const std::string& units) {
+  return growingDataset(
+      path, columns == 0 ? std::vector<std::uint64_t>{} : std::vector<std::uint64_t>{columns},
+      chunkRows, units);
+}
+
+std::size_t ResultsWriter::growingDataset(const std::string& path,
+                                          const std::vector<std::uint64_t>& rowShape,
+                                          std::size_t chunkRows, const std::string& units) {
   const auto [parentPath, name] = splitPath(path);
   const h5::Object& parent = impl_->group(parentPath);
   const h5::Where at{impl_->label, path};
-  const int rank = columns == 0 ? 1 : 2;
-  const hsize_t dims[2] = {0, columns}, maxDims[2] = {H5S_UNLIMITED, columns},
-                chunk[2] = {std::max<hsize_t>(chunkRows, 1), std::max<std::size_t>(columns, 1)};
+  const int rank = 1 + static_cast<int>(rowShape.size());
+  if (rank > kMaxGrowingRank) h5::fail(at, "has too many dimensions for a growing dataset");
+  hsize_t dims[kMaxGrowingRank] = {0}, maxDims[kMaxGrowingRank] = {H5S_UNLIMITED},
+          chunk[kMaxGrowingRank] = {std::max<hsize_t>(chunkRows, 1)};
+  for (std::size_t i = 0; i < rowShape.size(); ++i) { // an empty dimension: chunks of 1 need
+    dims[i + 1] = rowShape[i];                         // an unlimited maximum
+    maxDims[i + 1] = rowShape[i] == 0 ? H5S_UNLIMITED : rowShape[i];
+    chunk[i + 1] = std::max<hsize_t>(rowShape[i], 1);
+  }
   h5::Handle space(h5::check(H5Screate_simple(rank, dims, maxDims), at, "cannot create its space"),
                    H5Sclose);
   h5::Handle dcpl(h5::check(H5Pcreate(H5P_DATASET_CREATE), at, "cannot create a property list"),
@@ -157,7 +174,7 @@ std::size_t ResultsWriter::growingDataset(const std::string& path, std::size_t c
                            H5Dclose),
                 at};
   if (!units.empty()) h5::writeAttribute(ds, "units", units);
-  impl_->growing.push_back({std::move(ds), columns});
+  impl_->growing.push_back({std::move(ds), {rowShape.begin(), rowShape.end()}});
   return impl_->growing.size() - 1;
 }
 
@@ -165,9 +182,10 @@ void ResultsWriter::appendRows(std::size_t dataset, const double* rows, std::siz
   Growing& g = impl_->growing.at(dataset);
   if (n == 0) return;
   const h5::Where& at = g.dataset.at;
-  const int rank = g.columns == 0 ? 1 : 2;
-  const hsize_t size[2] = {g.rows + n, g.columns}, start[2] = {g.rows, 0},
-                count[2] = {n, g.columns};
+  const int rank = 1 + static_cast<int>(g.rowShape.size());
+  hsize_t size[kMaxGrowingRank] = {g.rows + n}, start[kMaxGrowingRank] = {g.rows},
+          count[kMaxGrowingRank] = {n};
+  for (std::size_t i = 0; i < g.rowShape.size(); ++i) size[i + 1] = count[i + 1] = g.rowShape[i];
   h5::check(H5Dset_extent(g.dataset.id(), size), at, "cannot extend the dataset");
   h5::Handle file(h5::check(H5Dget_space(g.dataset.id()), at, "cannot get its space"), H5Sclose);
   h5::check(H5Sselect_hyperslab(file.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), at,
@@ -185,15 +203,16 @@ std::size_t ResultsWriter::reopenGrowing(const std::string& path, std::size_t ro
   h5::Object ds = h5::openChild(impl_->group(parentPath), name);
   const h5::Where at = ds.at;
   h5::Handle space(h5::check(H5Dget_space(ds.id()), at, "cannot get its space"), H5Sclose);
-  hsize_t dims[2] = {0, 0}, maxDims[2] = {0, 0};
-  const int rank =
-      h5::check(H5Sget_simple_extent_dims(space.get(), dims, maxDims), at, "cannot get its dims");
-  if (rank < 1 || rank > 2 || maxDims[0] != H5S_UNLIMITED || dims[0] < rows)
+  const int rank = h5::check(H5Sget_simple_extent_ndims(space.get()), at, "cannot get its rank");
+  hsize_t dims[kMaxGrowingRank] = {0}, maxDims[kMaxGrowingRank] = {0};
+  if (rank >= 1 && rank <= kMaxGrowingRank)
+    h5::check(H5Sget_simple_extent_dims(space.get(), dims, maxDims), at, "cannot get its dims");
+  if (rank < 1 || rank > kMaxGrowingRank || maxDims[0] != H5S_UNLIMITED || dims[0] < rows)
     h5::fail(at, "is not a growing dataset of at least " + std::to_string(rows) + " rows");
   dims[0] = rows;
   h5::check(H5Dset_extent(ds.id(), dims), at, "cannot cut the dataset");
-  impl_->growing.push_back({std::move(ds), rank == 2 ? static_cast<std::size_t>(dims[1]) : 0,
-                            static_cast<hsize_t>(rows)});
+  impl_->growing.push_back(
+      {std::move(ds), std::vector<hsize_t>(dims + 1, dims + rank), static_cast<hsize_t>(rows)});
   return impl_->growing.size() - 1;
 }
 

@@ -58,9 +58,14 @@ public:
   /// appendRows, in chunks of `chunkRows` rows. Returns its handle for appendRows.
   std::size_t growingDataset(const std::string& path, std::size_t columns, std::size_t chunkRows,
                              const std::string& units = "");
+  /// The same with rows of any shape: `rowShape` {n, 6} makes an [nt, n, 6] dataset (at most
+  /// two dimensions after the rows).
+  std::size_t growingDataset(const std::string& path, const std::vector<std::uint64_t>& rowShape,
+                             std::size_t chunkRows, const std::string& units = "");
   /// An existing growing dataset (append mode), cut to its first `rows` rows; its handle.
   std::size_t reopenGrowing(const std::string& path, std::size_t rows);
-  /// Appends `n` rows (row-major, n x columns values) to a growing dataset.
+  /// Appends `n` rows (row-major, n x columns values, or n x the row shape's) to a growing
+  /// dataset.
   void appendRows(std::size_t dataset, const double* rows, std::size_t n);
   /// Rows in a growing dataset.
   std::size_t rowCount(std::size_t dataset) const;
