@@ -8,19 +8,16 @@
 // tolerances by CVODE.
 #include "solve/ResultsReader.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
+#include "tests/tools/SignalRun.hpp"
 
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
-#include <random>
 #include <regex>
 #include <sys/wait.h>
-#include <thread>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -57,30 +54,9 @@ protected:
   /// status of a run that ended first).
   static int signalAfter(const std::string& scenario, const std::string& out, int signal,
                          std::chrono::microseconds delay) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (chdir(dir_.c_str()) != 0) _exit(127);
-      const int fd = open((out + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 2);
-      execl(FLEXDYN_BINARY, FLEXDYN_BINARY, "simulate", scenario.c_str(), "--out", out.c_str(),
-            "--checkpoint-interval", "0.5", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    const auto streaming = [&] {
-      for (const auto& e : fs::directory_iterator(dir_))
-        if (e.path().filename().string().rfind("." + out + ".tmp-", 0) == 0) return true;
-      return false;
-    };
-    int status = 0;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < until && !streaming()) {
-      if (waitpid(pid, &status, WNOHANG) == pid) return status; // ended first
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-    std::this_thread::sleep_for(delay);
-    kill(pid, signal);
-    waitpid(pid, &status, 0);
-    return status;
+    return flexdyn::test::signalAfterStreaming(
+        dir_, {"simulate", scenario, "--out", out, "--checkpoint-interval", "0.5"}, out, signal,
+        delay);
   }
 
   /// Stops `scenario` at random times until 20 runs were interrupted, resumes each, and checks
@@ -89,31 +65,18 @@ protected:
   static void interruptAndResume(const std::string& scenario, const std::string& whole,
                                  Compare&& expectSame) {
     const ResultsReader reference(dir_ / whole);
-    std::mt19937 random(16);
-    double longest = 400e3; // us: shrunk when a run ends before its signal
-    int interrupted = 0;
-    for (int attempt = 0; attempt < 60 && interrupted < 20; ++attempt) {
-      const auto delay = std::chrono::microseconds(
-          static_cast<long>(std::uniform_real_distribution<double>(0.0, longest)(random)));
-      fs::remove(dir_ / "cut.h5");
-      const int status = signalAfter(scenario, "cut.h5", SIGINT, delay);
-      const bool done =
-          fs::exists(dir_ / "cut.h5") && ResultsReader(dir_ / "cut.h5").status() == "complete";
-      // Finished first: exited, or took the signal on its way out (the guard gone).
-      if (done && (WIFSIGNALED(status) || WEXITSTATUS(status) == 0)) {
-        longest *= 0.7;
-        continue;
-      }
-      ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-      ASSERT_EQ(WEXITSTATUS(status), 128 + SIGINT) << slurp(dir_ / "cut.h5.err");
-      ++interrupted;
-      const double tStop = ResultsReader(dir_ / "cut.h5").time().back();
-      const auto r = runFlexdyn("simulate --resume cut.h5 -q", dir_);
-      ASSERT_EQ(r.status, 0) << "stopped at t = " << tStop << "\n" << r.err;
-      const ResultsReader resumed(dir_ / "cut.h5");
-      EXPECT_EQ(resumed.status(), "complete");
-      expectSame(reference, resumed, tStop);
-    }
+    const int interrupted = flexdyn::test::interruptAtRandom(
+        dir_ / "cut.h5", 20, std::chrono::microseconds(400000), 16,
+        [&](std::chrono::microseconds delay) {
+          return signalAfter(scenario, "cut.h5", SIGINT, delay);
+        },
+        [&](double tStop) {
+          const auto r = runFlexdyn("simulate --resume cut.h5 -q", dir_);
+          ASSERT_EQ(r.status, 0) << "stopped at t = " << tStop << "\n" << r.err;
+          const ResultsReader resumed(dir_ / "cut.h5");
+          EXPECT_EQ(resumed.status(), "complete");
+          expectSame(reference, resumed, tStop);
+        });
     EXPECT_EQ(interrupted, 20);
     flexdyn::test::expectNoTemporaries(dir_);
   }
@@ -124,25 +87,6 @@ protected:
     return signalAfter("long.toml", out, signal, std::chrono::milliseconds(300));
   }
 
-  /// The results' datasets (not the checkpoint an interrupted run keeps).
-  static std::vector<std::string> series(const ResultsReader& r) {
-    std::vector<std::string> paths = r.datasets();
-    std::erase_if(paths, [](const std::string& p) { return p.rfind("/checkpoint/", 0) == 0; });
-    return paths;
-  }
-
-  /// Every series of `a` equals `b`'s bit for bit.
-  static void expectSameDatasets(const ResultsReader& a, const ResultsReader& b) {
-    const std::vector<std::string> paths = series(a);
-    EXPECT_EQ(paths, series(b));
-    EXPECT_GT(paths.size(), 10u);
-    for (const std::string& p : paths) {
-      const auto x = a.read(p), y = b.read(p);
-      EXPECT_EQ(x.dims, y.dims) << p;
-      EXPECT_EQ(x.values, y.values) << p;
-    }
-  }
-
   static fs::path dir_;
   static std::string base_; // the scenario without its duration
 };
@@ -151,20 +95,11 @@ fs::path InterruptedRun::dir_;
 std::string InterruptedRun::base_;
 
 TEST_F(InterruptedRun, SigintKeepsEveryOutputUpToTheStopBitForBit) {
-  const int status = runAndSignal("int.h5", SIGINT);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
-  const std::string err = slurp(dir_ / "int.h5.err");
-  EXPECT_NE(err.find("simulation interrupted at t = "), std::string::npos) << err;
-  EXPECT_NE(err.find("wrote int.h5 (status = interrupted)"), std::string::npos) << err;
-  flexdyn::test::expectNoTemporaries(dir_);
-
+  ASSERT_NO_FATAL_FAILURE(
+      flexdyn::test::expectInterrupted(runAndSignal("int.h5", SIGINT), SIGINT, dir_, "int.h5",
+                                       "simulation interrupted at t = ", 100.0));
   const ResultsReader cut(dir_ / "int.h5");
-  EXPECT_EQ(cut.status(), "interrupted");
   const double tStop = cut.time().back();
-  EXPECT_GT(tStop, 0.0);
-  EXPECT_LT(tStop, 100.0);
-  EXPECT_NE(cut.incompleteWarning().find("results end at t = "), std::string::npos);
 
   // The uninterrupted run to the same time: the same rows, bit for bit.
   char duration[64];
@@ -175,7 +110,7 @@ TEST_F(InterruptedRun, SigintKeepsEveryOutputUpToTheStopBitForBit) {
   ASSERT_EQ(r.status, 0) << r.err;
   const ResultsReader whole(dir_ / "short.h5");
   EXPECT_EQ(whole.status(), "complete");
-  expectSameDatasets(cut, whole);
+  EXPECT_GT(flexdyn::test::expectSameSeries(cut, whole), 10u);
 }
 
 TEST_F(InterruptedRun, SigtermAlsoLeavesAValidInterruptedFile) {
@@ -196,22 +131,8 @@ TEST_F(InterruptedRun, KillNineLeavesThePreviousFileAndAnIncompleteTemporary) {
   ASSERT_EQ(runFlexdyn("simulate prev.toml --out kill.h5 -q", dir_).status, 0);
   const std::string before = slurp(dir_ / "kill.h5");
 
-  const int status = runAndSignal("kill.h5", SIGKILL);
-  ASSERT_TRUE(WIFSIGNALED(status));
-  EXPECT_EQ(slurp(dir_ / "kill.h5"), before); // the previous results, untouched
-  std::vector<fs::path> temporaries;
-  for (const auto& e : fs::directory_iterator(dir_))
-    if (e.path().filename().string().rfind(".kill.h5.tmp-", 0) == 0)
-      temporaries.push_back(e.path());
-  ASSERT_EQ(temporaries.size(), 1u);
-  try {
-    const ResultsReader partial(temporaries[0]);
-    ADD_FAILURE() << "a killed run's temporary was read as results";
-  } catch (const flexdyn::solve::ResultsReadError& e) {
-    // HDF5 may or may not open it; either way it is refused by name.
-    EXPECT_NE(std::string(e.what()).find(temporaries[0].string()), std::string::npos) << e.what();
-  }
-  fs::remove(temporaries[0]);
+  flexdyn::test::expectKilledRunLeftThePreviousFile(runAndSignal("kill.h5", SIGKILL), dir_,
+                                                    "kill.h5", before);
 }
 
 TEST_F(InterruptedRun, TwentyRunsStoppedAtRandomAndResumedEqualTheUninterruptedRun) {
@@ -220,7 +141,7 @@ TEST_F(InterruptedRun, TwentyRunsStoppedAtRandomAndResumedEqualTheUninterruptedR
   ASSERT_EQ(runFlexdyn("simulate resume.toml --out whole.h5 -q", dir_).status, 0);
   interruptAndResume("resume.toml", "whole.h5",
                      [](const ResultsReader& whole, const ResultsReader& resumed, double) {
-                       expectSameDatasets(whole, resumed);
+                       EXPECT_GT(flexdyn::test::expectSameSeries(whole, resumed), 10u);
                      });
 }
 
