@@ -88,6 +88,12 @@ public:
   /// g0 = K_G G m - limit, g1 = K_G G m + limit (none without a limit).
   void switching(double t, const double* x, const double* u, double* g) const override;
   void onEvent(double t, double* x, const double* u, const std::vector<int>& crossed) override;
+  /// The saturation.
+  int discreteSize() const override { return 1; }
+  void saveDiscrete(double* d) const override { d[0] = static_cast<int>(saturation_); }
+  void restoreDiscrete(const double* d) override {
+    saturation_ = static_cast<Saturation>(savedMode(d[0], -1, 1, "drive saturation"));
+  }
 
 private:
   bool limited() const { return p_.torqueLimit < std::numeric_limits<double>::infinity(); }

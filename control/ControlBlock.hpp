@@ -13,11 +13,25 @@
 // Outputs depend on the inputs, never on the structure's accelerations, so a block adds no
 // algebraic loop. Signals, their order and units are each block's (its header). f, h and g
 // allocate nothing. Solve wires sensors to inputs and outputs to actuators (solve/).
+//
+// Checkpoints. Everything a block holds outside x (its mode, a firing's start, held samples) is
+// its discrete state: discreteSize() numbers that saveDiscrete writes and restoreDiscrete takes
+// back, so that a run continued from them goes on exactly as the one that saved them.
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace flexdyn::control {
+
+/// A saved discrete-state value that is not a mode the block can be in.
+class DiscreteStateError : public std::invalid_argument {
+public:
+  explicit DiscreteStateError(const std::string& what) : std::invalid_argument(what) {}
+};
+
+/// A saved mode value: an integer in [lo, hi], or a DiscreteStateError naming `what`.
+int savedMode(double v, int lo, int hi, const char* what);
 
 class ControlBlock {
 public:
@@ -51,6 +65,12 @@ public:
   virtual double samplePeriod() const { return 0; }
   /// At a sample time: read u, update the held outputs (and x).
   virtual void sample(double /*t*/, double* /*x*/, const double* /*u*/) {}
+
+  /// The discrete state's size, its values, and the block set back to them (DiscreteStateError
+  /// for a value that is not one of its modes).
+  virtual int discreteSize() const { return 0; }
+  virtual void saveDiscrete(double* /*d*/) const {}
+  virtual void restoreDiscrete(const double* /*d*/) {}
 };
 
 } // namespace flexdyn::control

@@ -36,7 +36,8 @@
 //
 // Signals. Inputs: theta_c, theta, theta_dot (rad, rad/s, relative to the station), T_h
 // (torque). Outputs: array_torque (T_A = T_m + T_f), motor_torque (T_m), friction_torque (T_f),
-// locked (1 stuck, 0 slipping). States: lagged_motor_torque (only with T_L > 0). Switching functions:
+// locked (1 stuck, 0 slipping). States: lagged_motor_torque (only with T_L > 0). Switching
+// functions:
 //   g0 = |e| - theta_eps (motor off; rising: on)  or  d e (motor on towards d; falling: off),
 //   g1 = K_F - |T_h - T_m| (stuck; falling: slip) or  s theta_dot (slipping; falling: stop).
 
@@ -91,6 +92,16 @@ public:
   /// The motor first (g0), then the friction against the new motor torque (g1, and a stuck
   /// hinge that a motor switch-on breaks loose).
   void onEvent(double t, double* x, const double* u, const std::vector<int>& crossed) override;
+  /// The motor's and the friction's modes.
+  int discreteSize() const override { return 2; }
+  void saveDiscrete(double* d) const override {
+    d[0] = motor_;
+    d[1] = slip_;
+  }
+  void restoreDiscrete(const double* d) override {
+    motor_ = savedMode(d[0], -1, 1, "drive motor");
+    slip_ = savedMode(d[1], -1, 1, "drive slip");
+  }
 
 private:
   double motorTorque(const double* x) const { return p_.T_L > 0 ? x[0] : p_.K_M * motor_; }

@@ -148,4 +148,21 @@ void ReactionJetControl::onEvent(double t, double*, const double* u,
   }
 }
 
+void ReactionJetControl::saveDiscrete(double* d) const {
+  for (const ChannelMode& m : mode_) {
+    *d++ = m.firing;
+    *d++ = m.tOn;
+    *d++ = m.held ? 1 : 0;
+  }
+}
+
+void ReactionJetControl::restoreDiscrete(const double* d) {
+  for (ChannelMode& m : mode_) {
+    const int firing = savedMode(d[0], -1, 1, "jet channel firing");
+    if (!std::isfinite(d[1])) throw DiscreteStateError("saved jet firing start is not finite");
+    m = {firing, d[1], savedMode(d[2], 0, 1, "jet channel hold") == 1};
+    d += 3;
+  }
+}
+
 } // namespace flexdyn::control

@@ -90,6 +90,10 @@ public:
   void outputs(double t, const double* x, const double* u, double* y) const override;
   void switching(double t, const double* x, const double* u, double* g) const override;
   void onEvent(double t, double* x, const double* u, const std::vector<int>& crossed) override;
+  /// Per channel: s_i, the firing's start t_on and whether the minimum on-time holds (0 or 1).
+  int discreteSize() const override { return 3 * channelCount(); }
+  void saveDiscrete(double* d) const override;
+  void restoreDiscrete(const double* d) override;
 
   /// e_i of channel c from the inputs (eq. 27).
   double equivalentError(int c, const double* u) const;

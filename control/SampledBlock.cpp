@@ -19,8 +19,7 @@ void SampledBlock::initialize(double t0, const double* u, double* x) {
   sample(t0, x, u);
 }
 
-void SampledBlock::derivatives(double t, const double* x, const double* /*u*/,
-                               double* xdot) const {
+void SampledBlock::derivatives(double t, const double* x, const double* /*u*/, double* xdot) const {
   block_->derivatives(t, x, heldInputs_.data(), xdot);
 }
 
@@ -41,6 +40,26 @@ void SampledBlock::onEvent(double t, double* x, const double* /*u*/,
 void SampledBlock::sample(double t, double* x, const double* u) {
   std::copy(u, u + block_->inputCount(), heldInputs_.begin());
   block_->outputs(t, x, heldInputs_.data(), heldOutputs_.data());
+}
+
+int SampledBlock::discreteSize() const {
+  return block_->discreteSize() + static_cast<int>(heldInputs_.size() + heldOutputs_.size());
+}
+
+void SampledBlock::saveDiscrete(double* d) const {
+  block_->saveDiscrete(d);
+  d = std::copy(heldInputs_.begin(), heldInputs_.end(), d + block_->discreteSize());
+  std::copy(heldOutputs_.begin(), heldOutputs_.end(), d);
+}
+
+void SampledBlock::restoreDiscrete(const double* d) {
+  block_->restoreDiscrete(d);
+  d += block_->discreteSize();
+  for (std::size_t i = 0; i < heldInputs_.size() + heldOutputs_.size(); ++i)
+    if (!std::isfinite(d[i])) throw DiscreteStateError("saved held sample is not finite");
+  std::copy(d, d + heldInputs_.size(), heldInputs_.begin());
+  d += heldInputs_.size();
+  std::copy(d, d + heldOutputs_.size(), heldOutputs_.begin());
 }
 
 } // namespace flexdyn::control

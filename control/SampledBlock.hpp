@@ -38,6 +38,10 @@ public:
   void onEvent(double t, double* x, const double* u, const std::vector<int>& crossed) override;
   double samplePeriod() const override { return period_; }
   void sample(double t, double* x, const double* u) override;
+  /// The block's, then the held inputs and outputs.
+  int discreteSize() const override;
+  void saveDiscrete(double* d) const override;
+  void restoreDiscrete(const double* d) override;
 
 private:
   std::unique_ptr<ControlBlock> block_;

@@ -1,5 +1,6 @@
 #include "control/SimplifiedCmg.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -127,6 +128,14 @@ void SimplifiedCmg::onEvent(double, double* x, const double* u, const std::vecto
     if (crossed[c] == 1) saturation_[c] = command(c, x, u) > 0 ? 1 : -1;
     if (crossed[c] == -1) saturation_[c] = 0;
   }
+}
+
+void SimplifiedCmg::saveDiscrete(double* d) const {
+  std::copy(saturation_.begin(), saturation_.end(), d);
+}
+
+void SimplifiedCmg::restoreDiscrete(const double* d) {
+  for (int c = 0; c < channelCount(); ++c) saturation_[c] = savedMode(d[c], -1, 1, "CMG limiter");
 }
 
 } // namespace flexdyn::control

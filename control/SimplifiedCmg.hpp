@@ -88,6 +88,11 @@ public:
   void switching(double t, const double* x, const double* u, double* g) const override;
   void onEvent(double t, double* x, const double* u, const std::vector<int>& crossed) override;
 
+  /// The limiters' modes, one per channel.
+  int discreteSize() const override { return channelCount(); }
+  void saveDiscrete(double* d) const override;
+  void restoreDiscrete(const double* d) override;
+
   /// The limiter's mode of channel c: 0 linear, +-1 saturated at +-T_max.
   int saturation(int c) const { return saturation_[c]; }
   /// Index of H_x in the states (loop on).

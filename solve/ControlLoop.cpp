@@ -653,6 +653,66 @@ EvaluationStatus ControlLoop::snapshot(double t, const Eigen::VectorXd& y, Snaps
   return EvaluationStatus::Ok;
 }
 
+std::size_t ControlLoop::discreteSize() const {
+  std::size_t n = trackers_.size();
+  for (const auto& s : systems_)
+    n += static_cast<std::size_t>(s->block->discreteSize()) +
+         (s->kind == System::Kind::OnOffDrive ? 2 : 0);
+  return n;
+}
+
+std::vector<double> ControlLoop::saveDiscrete() const {
+  std::vector<double> d(discreteSize());
+  double* at = d.data();
+  for (const auto& s : systems_) {
+    s->block->saveDiscrete(at);
+    at += s->block->discreteSize();
+    if (s->kind == System::Kind::OnOffDrive) {
+      *at++ = sys_.hingeHeld(s->appendage, s->axis) ? 1 : 0;
+      *at++ = sys_.holdingTorque(s->appendage, s->axis);
+    }
+  }
+  for (const auto& tr : trackers_) *at++ = tr->branch;
+  return d;
+}
+
+void ControlLoop::restoreDiscrete(const std::vector<double>& saved) {
+  if (saved.size() != discreteSize())
+    throw ControlLoopError("control loop: the saved discrete state has " +
+                           std::to_string(saved.size()) + " values, its control systems " +
+                           std::to_string(discreteSize()));
+  const double* at = saved.data();
+  std::vector<double> holding; // set once every hold is (holdHinge zeroes them)
+  for (auto& s : systems_) {
+    try {
+      s->block->restoreDiscrete(at);
+      at += s->block->discreteSize();
+      if (s->kind == System::Kind::OnOffDrive) {
+        sys_.holdHinge(s->appendage, s->axis, control::savedMode(*at++, 0, 1, "hinge hold") == 1);
+        holding.push_back(*at++);
+      }
+    } catch (const control::DiscreteStateError& e) {
+      throw ControlLoopError("control system " + s->name + ": " + e.what());
+    }
+  }
+  needsHolding_ = false;
+  auto h = holding.begin();
+  for (auto& s : systems_)
+    if (s->kind == System::Kind::OnOffDrive) {
+      const double torque = *h++;
+      if (!std::isfinite(torque))
+        throw ControlLoopError("control system " + s->name + ": saved holding torque not finite");
+      if (!sys_.hingeHeld(s->appendage, s->axis)) continue;
+      sys_.restoreHoldingTorque(s->appendage, s->axis, torque);
+      needsHolding_ = true;
+    }
+  for (auto& tr : trackers_) {
+    if (!std::isfinite(*at))
+      throw ControlLoopError("sun tracker " + tr->name + ": saved angle not finite");
+    tr->branch = *at++;
+  }
+}
+
 void ControlLoop::jacobians(double t, const double* y, double c, Eigen::MatrixXd& J,
                             Eigen::MatrixXd& B, Eigen::MatrixXd& F) {
   const Eigen::Index nq = sys_.nq(), nu = sys_.nu();

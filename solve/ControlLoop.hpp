@@ -31,6 +31,10 @@
 // rest: motor_work = int T theta' dt (continuous drive: the array torque; on-off: the motor's)
 // and, on-off, friction_work = int T_f theta' dt (zero while stuck), for energy bookkeeping.
 //
+// Checkpoints. What a run depends on outside y is the loop's discrete state (saveDiscrete): each
+// block's (its mode, held samples: ControlBlock::saveDiscrete), each on-off drive's hinge held or
+// not and its holding torque as last evaluated, and each tracker's root of the second angle.
+//
 // Signals recorded per system (snapshot's controlSignals, signalNames): sensed errors and rates,
 // the block's states, the work states and the block's outputs, the command (drives), the sun
 // direction, pointing error and shadow (trackers), and the orbit position. Nothing in derivatives()
@@ -174,6 +178,11 @@ public:
   /// The structure's snapshot, with controlSignals (signals' order: systems, trackers, orbit) and
   /// controlTorque (the control systems' torque on the station about its centre of mass, S).
   EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out);
+  /// The discrete state's size (the header's "Checkpoints"), its values, and the loop set back to
+  /// them after initialState; ControlLoopError naming the system if they do not fit.
+  std::size_t discreteSize() const;
+  std::vector<double> saveDiscrete() const;
+  void restoreDiscrete(const std::vector<double>& saved);
   /// The fixed-step integrators' Newton blocks at (t, y), by differences: J = dx'/dx (nx x nx),
   /// B = dQ/dx (nu x nx: the actuators' generalized forces, CoupledSystem::controlForce) and
   /// F = dx'/du + c dx'/dq (nx x nu: the coordinates move with the speeds as q = q0 + c u over a

@@ -341,6 +341,15 @@ double CoupledSystem::holdingTorque(std::size_t j, Eigen::Index k) const {
   return at != held_.end() && *at == i ? holding_[at - held_.begin()] : 0.0;
 }
 
+void CoupledSystem::restoreHoldingTorque(std::size_t j, Eigen::Index k, double torque) {
+  const Eigen::Index i = parts_.at(j).hU + k;
+  const auto at = std::lower_bound(held_.begin(), held_.end(), i);
+  if (at == held_.end() || *at != i)
+    throw CoupledSystemError("appendage " + parts_[j].name + ": hinge axis " +
+                             std::to_string(k + 1) + " is not held");
+  holding_[at - held_.begin()] = torque;
+}
+
 std::string CoupledSystem::speedName(Eigen::Index i) const {
   if (i < 6) return "station " + stationName_ + " " + synth::rigidDofName(static_cast<int>(i));
   if (i < 6 + ns_)
@@ -403,7 +412,7 @@ bool CoupledSystem::setUpLowRank() {
   H_ = McInv_ * E_.transpose();
   C_ = E_ * H_;
   dQ_ = Eigen::MatrixXd::Zero(nw_, nw_);
-  Cap_ = Eigen::MatrixXd::Identity(nw_, nw_);
+  Cap_ = capFormed_ = Eigen::MatrixXd::Identity(nw_, nw_);
   if (nw_ > 0) capLu_.emplace(Cap_);
   wv_ = Eigen::VectorXd::Zero(nw_);
   sv_ = Eigen::VectorXd::Zero(nw_);
@@ -459,6 +468,11 @@ EvaluationStatus CoupledSystem::factorCapacitance() {
       Cap_.middleRows(p.wRow, p.nw).noalias() =
           dQ_.block(p.wRow, p.wRow, p.nw, p.nw) * C_.middleRows(p.wRow, p.nw);
   Cap_.diagonal().array() += 1.0;
+  capFormed_ = Cap_;
+  return luCapacitance();
+}
+
+EvaluationStatus CoupledSystem::luCapacitance() {
   capLu_->compute(Cap_);
   capStale_ = false;
   // det M(theta) = det M_c det(I + dQ C): a vanishing pivot is a singular mass matrix.
@@ -466,6 +480,29 @@ EvaluationStatus CoupledSystem::factorCapacitance() {
   const double lo = piv.minCoeff(), hi = piv.maxCoeff();
   capFactored_ = std::isfinite(hi) && lo > 1e-12 * hi;
   return capFactored_ ? EvaluationStatus::Ok : EvaluationStatus::SingularMass;
+}
+
+std::size_t CoupledSystem::factorStateSize() const {
+  return lowRank_ && nw_ > 0 ? 2 + static_cast<std::size_t>(nw_ * nw_) : 0;
+}
+
+void CoupledSystem::saveFactor(std::vector<double>& out) const {
+  if (factorStateSize() == 0) return;
+  out.push_back(capFactored_ ? 1 : 0);
+  out.push_back(capStale_ ? 1 : 0);
+  out.insert(out.end(), capFormed_.data(), capFormed_.data() + capFormed_.size());
+}
+
+void CoupledSystem::restoreFactor(const double* at) {
+  if (factorStateSize() == 0) return;
+  const bool factored = at[0] != 0, stale = at[1] != 0;
+  std::copy(at + 2, at + 2 + capFormed_.size(), capFormed_.data());
+  if (!capFormed_.allFinite()) throw CoupledSystemError("the saved mass factor is not finite");
+  Cap_ = capFormed_;
+  if (luCapacitance() != EvaluationStatus::Ok && factored)
+    throw CoupledSystemError("the saved mass factor is singular");
+  capFactored_ = factored; // never factored: the next evaluation factors, as the saved run's
+  capStale_ = stale;
 }
 
 EvaluationStatus CoupledSystem::solveCapacitance(const Eigen::VectorXd& s, Eigen::VectorXd& x) {

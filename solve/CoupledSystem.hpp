@@ -181,6 +181,9 @@ public:
   /// The constraint torque on held hinge k of appendage j at the last evaluation (on the
   /// appendage, in the sense of theta); 0 if it is not held.
   double holdingTorque(std::size_t j, Eigen::Index k) const;
+  /// Sets that torque as a checkpoint saved it (the sensors read it before the next evaluation
+  /// computes it); CoupledSystemError if the hinge is not held.
+  void restoreHoldingTorque(std::size_t j, Eigen::Index k, double torque);
   /// Rigid speeds held at zero (the station's rigid_dofs / planar mask), 0..5.
   bool rigidLocked(int axis) const { return locked_[static_cast<std::size_t>(axis)]; }
 
@@ -191,6 +194,13 @@ public:
   EvaluationStatus derivatives(double t, const double* y, double* ydot);
   /// Keeps the last factorised mass matrix (report: update every k steps) while frozen.
   void freezeMass(bool frozen) { frozen_ = frozen; }
+  /// What evaluations depend on besides their arguments: the capacitance factor of a nearby
+  /// configuration (the top of this file), factorStateSize() values that saveFactor appends and
+  /// restoreFactor reads back, the factor formed again bit for bit (none without a hinged
+  /// appendage). For checkpoints (NewmarkIntegrator::save).
+  std::size_t factorStateSize() const;
+  void saveFactor(std::vector<double>& out) const;
+  void restoreFactor(const double* at);
 
   /// Accelerations and loads at (t, y). Returns the status.
   EvaluationStatus snapshot(double t, const Eigen::VectorXd& y, Snapshot& out);
@@ -292,6 +302,8 @@ private:
   EvaluationStatus prepareLowRank(const double* y, bool allowFrozen);
   /// LU of I + dQ C at the current dQ; SingularMass if a pivot vanishes.
   EvaluationStatus factorCapacitance();
+  /// The LU of Cap_ as it is.
+  EvaluationStatus luCapacitance();
   /// x = (I + dQ C)^-1 s by the factor and iterative refinement (no heap allocation).
   EvaluationStatus solveCapacitance(const Eigen::VectorXd& s, Eigen::VectorXd& x);
   /// C_0, S-frame speeds, kinematics of every part and (unless frozen) M and its factor.
@@ -352,15 +364,16 @@ private:
   Eigen::MatrixXd McFull_, Efull_;    // M(0) and E as they are (momenta)
   Eigen::MatrixXd McInv_, E_, H_, C_; // locked rigid speeds: rows/columns of Mc identity, of E 0
   Eigen::MatrixXd dQ_, Cap_;          // nw x nw
+  Eigen::MatrixXd capFormed_;         // Cap_ as formed for its factor (checkpoints)
   std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> capLu_; // factors Cap_
   Eigen::VectorXd wv_, sv_, capT_, capR_;
   Eigen::VectorXd uS_, rhs_, udS_;
   Eigen::MatrixXd rows3_; // 3 x nu (massMatrix's axis change)
   std::shared_ptr<const synth::ComponentModes> stationComponent_;
-  Eigen::VectorXd control_;        // control systems' generalized forces
-  std::vector<Eigen::Index> held_; // held hinge speeds, ascending
-  Eigen::VectorXd holding_;        // their constraint torques
-  Eigen::MatrixXd heldY_, heldA_;  // M^-1 e_h (nu x m), E_h^T M^-1 E_h (m x m)
+  Eigen::VectorXd control_;               // control systems' generalized forces
+  std::vector<Eigen::Index> held_;        // held hinge speeds, ascending
+  Eigen::VectorXd holding_;               // their constraint torques
+  Eigen::MatrixXd heldY_, heldA_;         // M^-1 e_h (nu x m), E_h^T M^-1 E_h (m x m)
   Eigen::VectorXd heldR_, heldE_, heldU_; // work: -E_h^T M^-1 r, e_h, M^-1 e_h
   std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>> heldLlt_; // factors heldA_
   Eigen::Matrix3d C0_;

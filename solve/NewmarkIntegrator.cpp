@@ -99,7 +99,6 @@ template <class Dense> const double* take(const double* at, Dense& a) {
 } // namespace
 
 std::vector<double> NewmarkIntegrator::save() const {
-  if (nx_ > 0) throw std::invalid_argument("Newmark: a run with control systems is not saved");
   std::vector<double> s{t_,
                         h_,
                         hMatrix_,
@@ -113,12 +112,22 @@ std::vector<double> NewmarkIntegrator::save() const {
   put(s, acc_);
   put(s, P_);
   put(s, SK_);
+  if (nx_ > 0) { // the controllers' Newton blocks (coupledCorrection)
+    s.push_back(kappaMatrix_);
+    put(s, F_);
+    put(s, W_);
+    put(s, Zi_);
+  }
+  sys_.saveFactor(s);
   return s;
 }
 
 void NewmarkIntegrator::restore(const std::vector<double>& saved) {
   const auto n = static_cast<std::size_t>(y_.size()), nu = static_cast<std::size_t>(nu_);
-  if (nx_ > 0 || saved.size() != 8 + 2 * n + nu + 2 * nu * nu)
+  const auto nx = static_cast<std::size_t>(nx_);
+  // Without the structure's factor: a checkpoint written before it was kept (resumed to round-off).
+  const std::size_t size = 8 + 2 * n + nu + 2 * nu * nu + (nx > 0 ? 1 + 2 * nx * nu + nx * nx : 0);
+  if (saved.size() != size && saved.size() != size + sys_.factorStateSize())
     throw std::invalid_argument("Newmark: the saved state does not fit this system (" +
                                 std::to_string(saved.size()) + " values)");
   t_ = saved[0];
@@ -134,7 +143,14 @@ void NewmarkIntegrator::restore(const std::vector<double>& saved) {
   at = take(at, yd_);
   at = take(at, acc_);
   at = take(at, P_);
-  take(at, SK_);
+  at = take(at, SK_);
+  if (nx_ > 0) {
+    kappaMatrix_ = *at++;
+    at = take(at, F_);
+    at = take(at, W_);
+    at = take(at, Zi_);
+  }
+  if (saved.size() > size) sys_.restoreFactor(at);
   sys_.freezeMass(false);
 }
 

@@ -83,7 +83,9 @@ public:
   StepStatus advance(double tEnd, double maxStep, std::optional<double> jump = std::nullopt);
 
   /// Everything the next steps depend on (time, state and its derivative, a_n, the Newton
-  /// matrix, the statistics), for restore() to continue bit for bit. Not with a control loop.
+  /// matrix and, with a control loop, its blocks F, W, Z^-1; the statistics; the structure's
+  /// held mass factor, CoupledSystem::saveFactor), for restore() to continue bit for bit (the
+  /// loop's own discrete state is ControlLoop::saveDiscrete's).
   std::vector<double> save() const;
   /// Continues from save()'s values; std::invalid_argument if they do not fit this integrator.
   /// A held mass matrix (massUpdateSteps) is refreshed at the next step.

@@ -58,6 +58,12 @@ const char* toString(SimulationStatus s) {
   return "?";
 }
 
+void FirstOrderSystem::restoreDiscrete(const std::vector<double>& saved) {
+  if (!saved.empty())
+    throw std::invalid_argument("the checkpoint holds " + std::to_string(saved.size()) +
+                                " values of control systems; this run has none");
+}
+
 namespace {
 
 /// A system with stateSize() and derivatives() as a first-order system.
@@ -105,6 +111,8 @@ public:
     l_.onEvent(t, y, crossed);
   }
   void atBreakpoint(double t, Eigen::VectorXd& y) override { l_.atBreakpoint(t, y); }
+  std::vector<double> saveDiscrete() const override { return l_.saveDiscrete(); }
+  void restoreDiscrete(const std::vector<double>& saved) override { l_.restoreDiscrete(saved); }
 
 private:
   ControlLoop& l_;
@@ -271,6 +279,7 @@ struct Recorder {
       c.time = t;
       c.output = k;
       c.events = res.events;
+      c.control = system.saveDiscrete();
       options.checkpoint(c);
       nextCheckpoint = t + options.checkpointInterval * (1 - 1e-9);
     }
@@ -701,6 +710,7 @@ SimulationResult integrate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
     res.failedSteps = c->failedSteps;
     res.restarts = c->restarts;
     res.events = c->events;
+    system.restoreDiscrete(c->control);
   } else if (!out.output(0.0, y0)) {
     return res;
   }
@@ -739,9 +749,6 @@ SimulationResult simulate(FirstOrderSystem& system, const Eigen::VectorXd& y0,
 
 SimulationResult simulate(ControlLoop& loop, const Eigen::VectorXd& y0,
                           const SimulationOptions& o) {
-  if (o.checkpoint || o.resume)
-    throw std::invalid_argument("runs with control systems are not checkpointed or resumed yet "
-                                "(their blocks' discrete modes are not saved)");
   const std::vector<double> times = outputTimes(o, y0, loop.stateSize());
   ControlledOde ode(loop, o.duration);
   return integrate(ode, y0, o, times, [&](Recorder& out) {

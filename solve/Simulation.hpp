@@ -51,7 +51,8 @@ struct SimulationEvent {
 /// The full state of a run just after one of its outputs: enough to continue it
 /// (SimulationOptions::resume) as if it had not stopped, bit for bit with the fixed-step
 /// integrators (but for mass_update_steps, whose held mass matrix is refreshed at the first step),
-/// within the tolerances with CVODE (it restarts there with a new multistep history).
+/// within the tolerances with CVODE (it restarts there with a new multistep history). With
+/// control systems, their discrete state too (ControlLoop::saveDiscrete).
 struct Checkpoint {
   double time = 0;
   long output = 0;                // the output's index among the print times (0: t = 0)
@@ -59,6 +60,7 @@ struct Checkpoint {
   std::vector<double> integrator; // NewmarkIntegrator::save(); empty with CVODE
   long steps = 0, rhsEvaluations = 0, failedSteps = 0, restarts = 0;
   std::vector<SimulationEvent> events; // located so far
+  std::vector<double> control;         // FirstOrderSystem::saveDiscrete(); empty without control
 };
 
 struct SimulationOptions {
@@ -80,7 +82,7 @@ struct SimulationOptions {
   /// status Interrupted (and a checkpoint there, when `checkpoint` is set).
   const volatile std::sig_atomic_t* interrupt = nullptr;
   /// Checkpoints: `checkpoint` receives one after the first output at least checkpointInterval
-  /// after the last (0: only at an interruption). Not for runs with control systems.
+  /// after the last (0: only at an interruption).
   double checkpointInterval = 0;
   std::function<void(const Checkpoint&)> checkpoint;
   /// Continues from this checkpoint instead of starting at t = 0: the outputs after its own
@@ -136,6 +138,10 @@ public:
   virtual void onEvent(double /*t*/, Eigen::VectorXd& /*y*/, const std::vector<int>& /*crossed*/) {}
   /// At a breakpoint, before the restart there (a discrete controller's sample); may reset y.
   virtual void atBreakpoint(double /*t*/, Eigen::VectorXd& /*y*/) {}
+  /// The state outside y that the run depends on (Checkpoint::control), and the system set back
+  /// to it; std::invalid_argument if it does not fit (here: anything but none).
+  virtual std::vector<double> saveDiscrete() const { return {}; }
+  virtual void restoreDiscrete(const std::vector<double>& saved);
 };
 
 /// Any first-order system by CVODE (Adams or BDF; std::invalid_argument for a fixed-step

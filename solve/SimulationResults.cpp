@@ -413,6 +413,10 @@ void SimulationResultsFile::checkpoint(const Checkpoint& c) {
     w.remove("/checkpoint/events");
   else
     w.overwrite("/checkpoint/events", events, {c.events.size(), 3});
+  if (c.control.empty())
+    w.remove("/checkpoint/control");
+  else
+    w.overwrite("/checkpoint/control", c.control, {c.control.size()});
   w.flush();
 }
 
@@ -439,6 +443,12 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
     const std::vector<double> e = r.read("/checkpoint/events").values;
     for (std::size_t i = 0; i + 2 < e.size(); i += 3)
       c.events.push_back({e[i], static_cast<int>(e[i + 1]), static_cast<int>(e[i + 2])});
+  }
+  if (r.hasDataset("/checkpoint/control")) { // absent: a run without control systems
+    const ResultsSeries control = r.read("/checkpoint/control");
+    if (control.dims.size() != 1)
+      throw ResultsReadError(file.string() + ": /checkpoint/control is not one-dimensional");
+    c.control = control.values;
   }
   if (c.output < 0 || static_cast<std::size_t>(c.output) >= r.time().size() ||
       r.time()[static_cast<std::size_t>(c.output)] != c.time)

@@ -54,7 +54,7 @@ int runSimulate(const std::vector<std::string>& args) {
       "(its scenario and databases as they were)")(
       "checkpoint-interval", po::value<double>()->default_value(0.0),
       "keep a checkpoint of the full state in the results file every this much simulated time "
-      "(also one when interrupted), for --resume; not with control systems")(
+      "(also one when interrupted), for --resume")(
       "csv", po::value<std::string>(), "also write every series as CSV into this folder")(
       "listing", po::value<std::string>(),
       "write the summary listing ([simulation] summary_interval) to this file instead of stdout")(
@@ -97,8 +97,14 @@ int runSimulate(const std::vector<std::string>& args) {
   for (const std::string& w : setup.warnings)
     std::fprintf(stderr, "flexdyn simulate: warning: %s: %s\n", scenario.file.string().c_str(),
                  w.c_str());
-  if (setup.loop && (resume || every > 0))
-    throw UsageError{"runs with control systems are not checkpointed or resumed yet"};
+  if (resume) { // the control systems' discrete state must be this scenario's
+    const std::size_t need = setup.loop ? setup.loop->discreteSize() : 0;
+    if (from->control.size() != need)
+      throw std::runtime_error(resumed.string() + ": /checkpoint/control holds " +
+                               std::to_string(from->control.size()) +
+                               " values, the scenario's control systems " + std::to_string(need) +
+                               ": not a checkpoint of this scenario");
+  }
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   if (!quiet)
@@ -130,8 +136,7 @@ int runSimulate(const std::vector<std::string>& args) {
                    solve::SimulateRunInfo{"flexdyn " FLEXDYN_VERSION, command});
     }
     solve::SimulationResultsFile& file = *made;
-    if (!setup.loop)
-      setup.options.checkpoint = [&](const solve::Checkpoint& c) { file.checkpoint(c); };
+    setup.options.checkpoint = [&](const solve::Checkpoint& c) { file.checkpoint(c); };
     setup.options.output = [&](double t, const Eigen::VectorXd& y, const solve::Snapshot& s) {
       std::string why = file.append(t, y, s);
       if (why.empty() && setup.summaryInterval > 0 &&
