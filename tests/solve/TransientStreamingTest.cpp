@@ -122,7 +122,11 @@ TEST_F(TransientStreaming, StreamedFileEqualsTheRunHeldInMemory) {
   expect("/spc_forces/values", {nt, ns}, held.spcForces);
   expect("/energy/kinetic", {nt}, held.kineticEnergy);
   expect("/energy/strain", {nt}, held.strainEnergy);
-  EXPECT_EQ(c.size(), 16u); // and /spc_forces/dofs
+  std::vector<double> dofs;
+  for (const fem::Dof& d : held.spcDofs)
+    dofs.insert(dofs.end(), {double(d.grid), double(d.component)});
+  expect("/spc_forces/dofs", {ns, 2}, dofs);
+  EXPECT_EQ(c.size(), 15u);
 
   // The attributes of the layout, as the in-memory writer wrote them, and the status.
   const h5::Object f = h5::openReadOnly(file.string());

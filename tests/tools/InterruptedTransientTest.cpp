@@ -40,10 +40,10 @@ protected:
   void TearDown() override { fs::remove_all(dir_); }
 
   /// The Table 2 cantilever under a tip step to `duration` (10⁴ steps a unit of time), an output
-  /// every 10 steps: `extra` adds options.
+  /// every 100 steps: `extra` adds options.
   static std::string run(const std::string& duration, const std::string& extra = "") {
     return "transient " + kBeam + " --load 21,2,step:10 --dt 1e-4 --duration " + duration +
-           " --output-interval 1e-3 " + extra;
+           " --output-interval 1e-2 " + extra;
   }
   static std::vector<std::string> words(const std::string& s) {
     std::vector<std::string> w;
@@ -65,7 +65,7 @@ protected:
     ASSERT_EQ(runFlexdyn(run(duration, extra) + " --out whole.h5 -q", dir_).status, 0);
     const ResultsReader whole(dir_ / "whole.h5");
     const int interrupted = flexdyn::test::interruptAtRandom(
-        dir_ / "cut.h5", 3, std::chrono::microseconds(300000), seed,
+        dir_ / "cut.h5", 3, std::chrono::microseconds(200000), seed,
         [&](std::chrono::microseconds delay) {
           return signalRun(duration, extra + " -q", "cut.h5", SIGINT, delay);
         },
@@ -124,11 +124,11 @@ TEST_F(InterruptedTransient, KillNineLeavesThePreviousFileAndAnIncompleteTempora
 }
 
 TEST_F(InterruptedTransient, NewmarkRunsStoppedAndResumedEqualTheUninterruptedRun) {
-  stopAndResume("1", "", 16);
+  stopAndResume("5", "", 16);
 }
 
 TEST_F(InterruptedTransient, HhtRunsStoppedAndResumedEqualTheUninterruptedRun) {
-  stopAndResume("1", "--method hht --alpha -0.1 --rayleigh 0,1e-5", 17);
+  stopAndResume("5", "--method hht --alpha -0.1 --rayleigh 0,1e-5", 17);
 }
 
 TEST_F(InterruptedTransient, ResumeRefusesAnotherRunACompleteFileAndOtherFiles) {
@@ -139,11 +139,11 @@ TEST_F(InterruptedTransient, ResumeRefusesAnotherRunACompleteFileAndOtherFiles) 
 
   // Other options than the run's.
   auto r = runFlexdyn("transient " + kBeam +
-                          " --load 21,2,step:10 --dt 2e-4 --duration 1000 --output-interval 1e-3 "
+                          " --load 21,2,step:10 --dt 2e-4 --duration 1000 --output-interval 1e-2 "
                           "--resume cut.h5",
                       dir_);
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("cut.h5: cannot resume a different run: --dt is 0.0001 there, 0.0002 here"),
+  EXPECT_NE(r.err.find("cut.h5: cannot resume a different run: --dt is 1e-04 there, 2e-04 here"),
             std::string::npos)
       << r.err;
   r = runFlexdyn(run("1000", "--method hht") + " --resume cut.h5", dir_);
@@ -153,7 +153,7 @@ TEST_F(InterruptedTransient, ResumeRefusesAnotherRunACompleteFileAndOtherFiles) 
   std::ofstream(dir_ / "stiffer.bdf")
       << std::regex_replace(slurp(kBeam), std::regex("MAT1,1,6"), "MAT1,1,7");
   r = runFlexdyn("transient stiffer.bdf --load 21,2,step:10 --dt 1e-4 --duration 1000 "
-                 "--output-interval 1e-3 --resume cut.h5",
+                 "--output-interval 1e-2 --resume cut.h5",
                  dir_);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--model is "), std::string::npos) << r.err;
@@ -205,11 +205,12 @@ TEST_F(InterruptedTransient, ANonFiniteResponseKeepsWhatItHasMarkedFailed) {
 }
 
 TEST_F(InterruptedTransient, ASecondWriterOfTheSameFileWaitsForTheLock) {
-  const int fd = open((dir_ / ".o.h5.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  const int fd = open((dir_ / ".o.h5.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(flock(fd, LOCK_EX), 0); // as a first writer would hold it
   const pid_t pid = fork();
   if (pid == 0) {
+    close(fd); // the lock stays the parent's
     if (chdir(dir_.c_str()) != 0) _exit(127);
     std::exit(
         std::system(

@@ -106,10 +106,10 @@ po::options_description transientOptions(solve::TransientOptions& opt, std::stri
   return desc;
 }
 
+/// The shortest text that reads back as `v`.
 std::string exact(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  return {b, std::to_chars(b, b + sizeof b, v).ptr};
 }
 
 /// The run-defining arguments as one canonical "--name=value" a line (the deck's absolute path
