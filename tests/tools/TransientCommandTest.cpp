@@ -28,10 +28,13 @@ protected:
 
   RunResult flexdyn(const std::string& args) const { return flexdyn::test::runFlexdyn(args, dir_); }
 
-  /// No file named like the output (o.h5, or a temporary .o.h5.tmp-*) was written or left.
+  /// No file named like the output (o.h5, or a temporary .o.h5.tmp-*) was written or left; the
+  /// output lock's .o.h5.lock stays (tools/flexdyn/OutputLock.hpp).
   bool noOutput(const std::string& out = "o.h5") const {
-    for (const auto& e : fs::directory_iterator(dir_))
-      if (e.path().filename().string().find(out) != std::string::npos) return false;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      const std::string name = e.path().filename().string();
+      if (name.find(out) != std::string::npos && name != "." + out + ".lock") return false;
+    }
     return true;
   }
 
@@ -55,8 +58,9 @@ protected:
 TEST_F(TransientCli, HelpListsTheOptions) {
   const RunResult r = flexdyn("transient --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* opt : {"--load", "--dt", "--duration", "--method", "--alpha", "--rayleigh",
-                          "--spc", "--grids", "--output-interval", "--out", "--quiet"})
+  for (const char* opt :
+       {"--load", "--dt", "--duration", "--method", "--alpha", "--rayleigh", "--spc", "--grids",
+        "--output-interval", "--out", "--quiet", "--resume", "--checkpoint-interval"})
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   EXPECT_NE(flexdyn("--help").out.find("transient"), std::string::npos);
 }
@@ -151,17 +155,20 @@ TEST_F(TransientCli, BadInputGivesOneLineErrorAndNoFile) {
   EXPECT_TRUE(noOutput());
 }
 
-TEST_F(TransientCli, FailedRunKeepsAnExistingResult) {
+TEST_F(TransientCli, ARunThatFailsBeforeItsFirstOutputKeepsAnExistingResult) {
+  // A spring between two massless grids: K_eff does not factorise, so there is nothing to keep
+  // (a run that fails later keeps its outputs, marked failed: InterruptedTransientTest.cpp).
+  std::ofstream(dir_ / "mechanism.bdf") << "BEGIN BULK\nPARAM,AUTOSPC,NO\n"
+                                           "GRID,1,,0.,0.,0.,,23456\nGRID,2,,1.,0.,0.,,23456\n"
+                                           "CELAS2,1,400.,1,1,2,1\nENDDATA\n";
   std::ofstream(dir_ / "keep.h5") << "previous";
-  const RunResult r =
-      flexdyn("transient " + sdof_ +
-              " --load 1,1,step:1e308+step:1e308 --dt 0.01 --duration 1 --out keep.h5");
+  const RunResult r = flexdyn("transient mechanism.bdf --dt 0.01 --duration 1 --out keep.h5");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.err.find("non-finite"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("CHOLMOD factorisation of the effective stiffness"), std::string::npos)
+      << r.err;
   std::ifstream in(dir_ / "keep.h5");
   std::string text;
   std::getline(in, text);
   EXPECT_EQ(text, "previous");
-  for (const auto& e : fs::directory_iterator(dir_)) // no temporary left behind
-    EXPECT_EQ(e.path().filename().string().find(".keep.h5"), std::string::npos);
+  flexdyn::test::expectNoTemporaries(dir_);
 }
