@@ -158,8 +158,8 @@ std::size_t ResultsWriter::growingDataset(const std::string& path,
   if (rank > kMaxGrowingRank) h5::fail(at, "has too many dimensions for a growing dataset");
   hsize_t dims[kMaxGrowingRank] = {0}, maxDims[kMaxGrowingRank] = {H5S_UNLIMITED},
           chunk[kMaxGrowingRank] = {std::max<hsize_t>(chunkRows, 1)};
-  for (std::size_t i = 0; i < rowShape.size(); ++i) { // an empty dimension: chunks of 1 need
-    dims[i + 1] = rowShape[i];                         // an unlimited maximum
+  for (std::size_t i = 0; i < rowShape.size(); ++i) {
+    dims[i + 1] = rowShape[i]; // an empty dimension: chunks of 1 need an unlimited maximum
     maxDims[i + 1] = rowShape[i] == 0 ? H5S_UNLIMITED : rowShape[i];
     chunk[i + 1] = std::max<hsize_t>(rowShape[i], 1);
   }
