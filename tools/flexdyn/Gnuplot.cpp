@@ -74,7 +74,7 @@ WorkDirectory::~WorkDirectory() {
 void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
                 const fs::path& gnuplot, const fs::path& work, const std::string& stem) {
   std::vector<PlotPanel> panels;
-  if (!plot.curves.empty()) panels.push_back({plot.ylabel, plot.curves});
+  if (!plot.curves.empty()) panels.push_back({plot.ylabel, plot.curves, ""});
   panels.insert(panels.end(), plot.panels.begin(), plot.panels.end());
   const fs::path data = work / (stem + ".dat");
   if (!fs::exists(data)) { // one data file serves both formats
@@ -95,26 +95,33 @@ void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
   const bool png = format == PlotFormat::Png;
   const fs::path script = work / (stem + (png ? ".png.gp" : ".svg.gp"));
   {
+    const size_t n = panels.size(), columns = std::clamp<size_t>(plot.columns, 1, n),
+                 rows = (n + columns - 1) / columns;
     const std::string size =
-        "size 1000," + std::to_string(std::max<size_t>(600, 250 * panels.size()));
+        columns == 1 ? "size 1000," + std::to_string(std::max<size_t>(600, 250 * n))
+                     : "size " + std::to_string(640 * columns) + "," + std::to_string(300 * rows);
     std::ofstream g(script);
     g << (png ? "set terminal pngcairo noenhanced " + size + " font 'Sans,10'\n"
               : "set terminal svg noenhanced " + size + " dynamic font 'Sans,10'\n")
       << "set output " << quoted(output.string()) << "\n"
-      << (panels.size() > 1 ? "set multiplot layout " + std::to_string(panels.size()) + ",1 title "
-                            : std::string("set title "))
-      << quoted(plot.title) << "\nset grid\nset key outside right top\nset autoscale xfix\n"
-      << (panels.size() > 1 ? "set lmargin at screen 0.1\nset rmargin at screen 0.78\n" : "");
+      << (n > 1 ? "set multiplot layout " + std::to_string(rows) + "," + std::to_string(columns) +
+                      " columnsfirst title "
+                : std::string("set title "))
+      << quoted(plot.title) << "\nset grid\nset autoscale xfix\n"
+      << (columns > 1 ? "set key inside right top opaque box\n" : "set key outside right top\n")
+      << (n > 1 && columns == 1 ? "set lmargin at screen 0.1\nset rmargin at screen 0.78\n" : "");
     size_t column = 2;
-    for (size_t k = 0; k < panels.size(); ++k) {
-      g << "set xlabel " << quoted(k + 1 == panels.size() ? plot.xlabel : "") << "\nset ylabel "
+    for (size_t k = 0; k < n; ++k) {
+      const bool bottom = k % rows == rows - 1 || k + 1 == n; // of its column
+      if (n > 1) g << "set title " << quoted(panels[k].title) << "\n";
+      g << "set xlabel " << quoted(bottom ? plot.xlabel : "") << "\nset ylabel "
         << quoted(panels[k].ylabel) << "\nplot ";
       for (size_t c = 0; c < panels[k].curves.size(); ++c, ++column)
         g << (c ? ", " : "") << quoted(data.string()) << " using 1:" << column
           << " with lines lw 1.5 title " << quoted(panels[k].curves[c].title);
       g << "\n";
     }
-    if (panels.size() > 1) g << "unset multiplot\n";
+    if (n > 1) g << "unset multiplot\n";
     g << "unset output\n";
     if (!g.flush()) throw std::runtime_error(script.string() + ": cannot write");
   }

@@ -20,18 +20,22 @@ struct PlotCurve {
   std::vector<double> y; // one value per sample of the plot's x
 };
 
-/// A panel of a figure: its y label and its curves, against the figure's x.
+/// A panel of a figure: its y label and its curves, against the figure's x, and an optional
+/// title of its own.
 struct PlotPanel {
   std::string ylabel;
   std::vector<PlotCurve> curves;
+  std::string title;
 };
 
-/// One panel (ylabel, curves) and any further `panels` stacked below it, sharing x.
+/// One panel (ylabel, curves) and any further `panels` after it, sharing x: stacked in one
+/// column, or filled column by column into `columns` columns.
 struct Plot {
   std::string title, xlabel, ylabel;
   const std::vector<double>* x = nullptr;
   std::vector<PlotCurve> curves;
   std::vector<PlotPanel> panels;
+  size_t columns = 1;
 };
 
 enum class PlotFormat { Png, Svg };
