@@ -230,6 +230,8 @@ struct GyroscopicSession {
 
   /// One deflated Arnoldi run for `pairs` more pairs; new candidates merged into `held`.
   /// Returns the number of new pairs, −1 on an ARPACK error.
+  std::string failure; // why run() returned -1
+
   int run(int pairs, double basisFactor) {
     const int finiteDim =
         static_cast<int>(std::min<Index>(N, 2 * (s.M_.diagonal().array() > 0).count()));
@@ -240,7 +242,11 @@ struct GyroscopicSession {
         std::min<int>(static_cast<int>(N),
                       std::max(static_cast<int>(std::ceil(basisFactor * nev)) + 1, nev + 20));
     nev = std::min(nev, ncv - 2);
-    if (nev < 1) return -1;
+    if (nev < 1) {
+      failure = "no room for an Arnoldi basis: " + std::to_string(N) +
+                " first-order DOFs, ncv = " + std::to_string(ncv);
+      return -1;
+    }
     buildDeflation();
     const Eigen::VectorXd start = startVector();
     const detail::RealOperator opFn = [this](const double* x, double* y) { applyDeflated(x, y); };
@@ -253,7 +259,10 @@ struct GyroscopicSession {
         ", ncv = " + std::to_string(ncv) + ", " + std::to_string(ar.converged) +
         " converged, info = " + std::to_string(ar.info) + ", " +
         std::to_string(ar.operatorApplications) + " applications, " + seconds(t0) + " s");
-    if (ar.info < 0 || ar.extractInfo < 0) return -1;
+    if (ar.info < 0 || ar.extractInfo < 0) {
+      failure = detail::arpackFailure(ar, nev, ncv);
+      return -1;
+    }
     const auto t1 = Clock::now();
     const double thetaMax = ar.converged > 0 ? ar.eigenvalues.cwiseAbs().maxCoeff() : 0.0;
     std::vector<GyroscopicCandidate> fresh;
@@ -409,7 +418,7 @@ GyroscopicModeResult GyroscopicModeSolver::solve(const ModeRequest& request) {
     const Index have =
         request.kind == Kind::Lowest ? static_cast<Index>(ss.held.size()) : ss.heldBelow(wMax);
     const int fresh = ss.run(static_cast<int>(std::max<Index>(target - have, 1)), basis);
-    if (fresh < 0) return finish(SolveStatus::ArpackError, "ARPACK error in the Arnoldi run");
+    if (fresh < 0) return finish(SolveStatus::ArpackError, ss.failure);
     if (fresh == 0) {
       basis *= 2.0; // nothing new: larger basis, fresh start vector
       if (++stalls > 2) break;

@@ -33,6 +33,8 @@ const char* toString(SolveStatus status) {
     return "ARPACK error";
   case SolveStatus::IndefiniteStiffness:
     return "indefinite stiffness";
+  case SolveStatus::Interrupted:
+    return "interrupted";
   }
   return "unknown";
 }
@@ -110,6 +112,8 @@ struct SolveSession {
   void log(const std::string& text) const {
     if (opt.progress) opt.progress(text);
   }
+
+  bool interrupted() const { return opt.interrupt && *opt.interrupt; }
 
   FactorStatus factor(double sigma, FactorKind kind) {
     const FactorStatus st = op.setShift(sigma, kind);
@@ -196,6 +200,7 @@ struct SolveSession {
       bo.tolerance = opt.tolerance > 0.0 ? opt.tolerance : std::numeric_limits<double>::epsilon();
       bo.maxRestarts = opt.maxIterations;
       bo.seed = opt.seed + static_cast<std::uint64_t>(runIndex);
+      bo.interrupt = opt.interrupt;
       const auto t0 = std::chrono::steady_clock::now();
       const detail::BlockKrylovRun r = detail::runBlockKrylovSchur(op, s.M_, bo, L, space);
       const double seconds =
@@ -339,6 +344,7 @@ struct SolveSession {
       log("Sturm: " + std::to_string(want) + " eigenvalues in [" + fmt(a) + ", " + fmt(b) + "), " +
           std::to_string(have) + " found");
       if (rerun == 3) return SolveStatus::MissingModes;
+      if (interrupted()) return SolveStatus::Interrupted;
       const double d = b - a;
       run(static_cast<int>(want - have), side, a - d, b + d);
     }
@@ -357,9 +363,16 @@ struct SolveSession {
     for (;;) {
       const Index before = countFound(lower, kInf);
       const Index need = range ? (Sb - Sa) - countFound(lower, upper) : count - before;
+      // Stopped: what the counts have verified, [lower, verified), is kept.
+      const auto stop = [&] {
+        upper = verified;
+        return SolveStatus::Interrupted;
+      };
+      if (interrupted()) return stop();
       if (need > 0)
         run(static_cast<int>(std::min<Index>(need, range ? opt.batchSize : opt.maxNevPerRun)),
             detail::WantedSide::Above, previous - margin(previous), kInf);
+      if (interrupted()) return stop();
       if (range) { // the counts at both ends check the range as soon as it is full
         const Index have = countFound(lower, upper);
         if (have == Sb - Sa) {
@@ -386,6 +399,7 @@ struct SolveSession {
       if (!countAt(tau, shifts, st)) return st;
       const double t = op.shift();
       st = verifySlice(lower, t, op.negativeCount() - Sa, detail::WantedSide::Below);
+      if (st == SolveStatus::Interrupted) return stop();
       if (st != SolveStatus::Success || (range && t >= upper)) return st;
       previous = verified;
       verified = t;
@@ -431,8 +445,7 @@ struct SolveSession {
       if (phi(imax) < 0.0) phi = -phi; // sign: largest component positive
       kx.noalias() = s.K_ * phi;
       mx.noalias() = s.M_ * phi;
-      res.frequenciesHz(c) =
-          std::copysign(std::sqrt(std::abs(lambda)), lambda) / (2.0 * std::numbers::pi);
+      res.frequenciesHz(c) = frequencyHz(lambda);
       const double r = (kx - lambda * mx).norm(); // 0 / 0 when K = 0 and λ = 0: exact
       res.backwardErrors(c) =
           r > 0 ? r / ((s.normK_ + std::abs(lambda) * s.normM_) * phi.norm()) : 0.0;
@@ -494,6 +507,21 @@ struct SolveSession {
     }
   }
 };
+
+namespace {
+
+/// The smallest kExtremePivots pivots of the first factor, ascending, and the largest.
+void keepExtremePivots(std::vector<FactorPivot> pivots, RealModeResult& res) {
+  if (pivots.empty()) return;
+  const auto less = [](const FactorPivot& a, const FactorPivot& b) { return a.value < b.value; };
+  res.largestPivot = *std::max_element(pivots.begin(), pivots.end(), less);
+  const std::size_t k = std::min(pivots.size(), RealModeResult::kExtremePivots);
+  std::partial_sort(pivots.begin(), pivots.begin() + static_cast<std::ptrdiff_t>(k), pivots.end(),
+                    less);
+  res.smallestPivots.assign(pivots.begin(), pivots.begin() + static_cast<std::ptrdiff_t>(k));
+}
+
+} // namespace
 
 RealModeResult RealModeSolver::solve(const ModeRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -560,6 +588,7 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
       fs = ss.factor(sigma0, FactorKind::Auto); // LLᵀ if now below the spectrum, else LDLᵀ
     }
     if (fs != FactorStatus::Success) return failed(sigma0, fs);
+    keepExtremePivots(op_.pivots(), res);
     if (op_.negativeCount() > 0) {
       res.message = std::to_string(op_.negativeCount()) +
                     " eigenvalue(s) below omega^2 = " + fmt(op_.shift()) +
@@ -587,9 +616,14 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
       res.sturmUpper = top;
     }
   }
+  if (st == SolveStatus::Interrupted) res.sturmCount = static_cast<Index>(ss.found.size());
   ss.finish();
   if (st == SolveStatus::Success)
     res.message = std::to_string(res.size()) + " modes, Sturm count verified";
+  else if (st == SolveStatus::Interrupted)
+    res.message = "interrupted: " + std::to_string(res.size()) +
+                  " modes below omega^2 = " + fmt(res.sturmUpper) +
+                  ", Sturm count verified; none above";
   else if (res.message.empty())
     res.message = std::to_string(res.size()) + " modes found; " + toString(st);
   return done(st);
@@ -597,6 +631,10 @@ RealModeResult RealModeSolver::solve(const ModeRequest& request) {
 
 double omegaSquared(double hz) {
   return std::pow(2.0 * std::numbers::pi * hz, 2);
+}
+
+double frequencyHz(double omegaSquared) {
+  return std::copysign(std::sqrt(std::abs(omegaSquared)), omegaSquared) / (2.0 * std::numbers::pi);
 }
 
 double lowestModeScale(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M) {

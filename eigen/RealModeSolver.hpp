@@ -15,10 +15,12 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace flexdyn::eig {
 
@@ -45,6 +47,7 @@ enum class SolveStatus {
   SturmMismatch,       ///< more modes found than the Sturm count allows
   ArpackError,         ///< ARPACK reported an error (info < 0; the gyroscopic solver)
   IndefiniteStiffness, ///< eigenvalues far below zero: K is not positive semi-definite
+  Interrupted,         ///< RealModeOptions::interrupt: the modes of the slices verified so far
 };
 
 const char* toString(SolveStatus status);
@@ -73,6 +76,10 @@ struct RealModeOptions {
   double clusterTolerance = 1e-6; ///< relative ω² spread re-orthonormalised as one cluster
   std::uint64_t seed = 20240517;  ///< Krylov start blocks (deterministic)
   ProgressCallback progress;      ///< factorisation, iteration and convergence messages
+  /// Nonzero (a signal's number, set by its handler) stops the sweep at the next Krylov–Schur
+  /// restart or slice: status Interrupted, with every mode below the last verified count
+  /// (sturmUpper), none after. A factorisation under way is finished first.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
   ShiftInvertOptions factor;
 };
 
@@ -87,6 +94,11 @@ struct RealModeResult {
   Eigen::Index sturmCount = -1; ///< eigenvalues in [sturmLower, sturmUpper) by inertia
   double sturmLower = 0.0;      ///< ω² shift of the lower count (below the spectrum: count 0)
   double sturmUpper = 0.0;      ///< ω² shift of the upper count
+  /// The first factor's smallest pivots (ascending) and its largest, when it is an LLᵀ
+  /// (ShiftInvertOperator::pivots): the condition of K − σ₀M, and where it is softest.
+  static constexpr std::size_t kExtremePivots = 12;
+  std::vector<FactorPivot> smallestPivots;
+  FactorPivot largestPivot;
   int factorizations = 0;
   int lanczosRuns = 0;
   int iterations = 0;           ///< Krylov–Schur restarts, all runs
@@ -137,6 +149,8 @@ private:
 
 /// ω² = (2π f)² of a frequency f [Hz].
 double omegaSquared(double hz);
+/// The frequency f = sign(ω²) √|ω²| / 2π [Hz] of an eigenvalue ω².
+double frequencyHz(double omegaSquared);
 
 /// A heuristic ω² scale of the lowest modes, 10⁻⁸ min K_ii / M_ii over M_ii > 0, K_ii > 0
 /// (10⁻⁸ if there is none): how far below zero a first shift goes.

@@ -127,8 +127,7 @@ ShiftInvertOperator::Impl::Impl(const SparseMatrix& K, const SparseMatrix& M,
                              (oom ? " (out of memory)" : ""));
   }
   const auto* colCount = static_cast<const Long*>(cholesky->ColCount);
-  for (Long j = 0; j < n; ++j)
-    cholmodNonzeros += static_cast<double>(colCount[j]);
+  for (Long j = 0; j < n; ++j) cholmodNonzeros += static_cast<double>(colCount[j]);
   rhs = cholmod_l_zeros(n, 1, CHOLMOD_REAL, &common);
   solution = cholmod_l_zeros(n, 1, CHOLMOD_REAL, &common);
   analyseSeconds = secondsSince(t0);
@@ -405,6 +404,28 @@ double ShiftInvertOperator::factorNonzeros() const {
   const Impl& p = *impl_;
   if (p.kind == FactorKind::LDLt && p.mumps && p.mumps->factored()) return p.mumps->factorEntries();
   return p.cholmodNonzeros;
+}
+
+std::vector<FactorPivot> ShiftInvertOperator::pivots() const {
+  using Long = Impl::Long;
+  const Impl& p = *impl_;
+  if (p.kind != FactorKind::Cholesky || !p.ready || p.status != FactorStatus::Success) return {};
+  const cholmod_factor* L = p.cholesky; // supernodal: column j of supernode s at x[px[s] + ...]
+  const auto* super = static_cast<const Long*>(L->super);
+  const auto* pi = static_cast<const Long*>(L->pi);
+  const auto* px = static_cast<const Long*>(L->px);
+  const auto* perm = static_cast<const Long*>(L->Perm);
+  const auto* x = static_cast<const double*>(L->x);
+  std::vector<FactorPivot> out(static_cast<std::size_t>(p.n));
+  for (std::size_t s = 0; s < L->nsuper; ++s) {
+    const Long rows = pi[s + 1] - pi[s];
+    for (Long k = super[s]; k < super[s + 1]; ++k) {
+      const Long j = k - super[s];
+      const double l = x[px[s] + j + j * rows];
+      out[static_cast<std::size_t>(k)] = {l * l, perm ? perm[k] : k};
+    }
+  }
+  return out;
 }
 
 long ShiftInvertOperator::cholmodAllocations() const {

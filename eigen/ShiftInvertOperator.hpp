@@ -23,6 +23,7 @@
 #include <Eigen/SparseCore>
 
 #include <memory>
+#include <vector>
 
 namespace flexdyn::eig {
 
@@ -46,6 +47,12 @@ enum class FactorStatus {
 
 const char* toString(FactorStatus status);
 const char* toString(FactorKind kind);
+
+/// A pivot of a factor and the DOF it eliminates.
+struct FactorPivot {
+  double value = 0;
+  Eigen::Index dof = 0;
+};
 
 /// Inertia of K − σM: counts of negative, zero and positive pivots.
 struct Inertia {
@@ -102,6 +109,11 @@ public:
   /// Sturm count: number of eigenvalues of K φ = λ M φ below shift().
   Index negativeCount() const { return inertia().negative; }
   double factorNonzeros() const; ///< entries of L in the current factor (LLᵀ: symbolic count)
+  /// The pivots d_k = L_kk² of the current LLᵀ factor, in elimination order, each with the
+  /// DOF (row of K) it eliminates: a pivot tiny against the others is a DOF that the DOFs
+  /// eliminated before it hardly restrain; min/max d is CHOLMOD's rcond estimate. Empty for an
+  /// LDLᵀ factor or none.
+  std::vector<FactorPivot> pivots() const;
   /// Live CHOLMOD allocations (lets tests check that performOp allocates nothing).
   long cholmodAllocations() const;
   int factorizations() const; ///< numeric factorisations done so far

@@ -450,6 +450,8 @@ std::string coordinateName(const CoupledSystem& sys, Eigen::Index i) {
   return "y[" + std::to_string(i) + "]";
 }
 
+namespace {
+
 /// The fixed step's warning when it does not resolve the highest mode kept (fewer than 10 steps
 /// per period): the mode, its frequency, the step that would, and what the trapezoidal rule does
 /// to it (period lengthened to h omega / (2 atan(h omega / 2)) of itself).
@@ -482,6 +484,21 @@ std::string stepWarning(const synth::LinearAssembly& la, const SimulationOptions
                 u.time.c_str());
   return text;
 }
+
+/// A warning for each component whose extraction was interrupted (`flexdyn modes` stopped by a
+/// signal): its modes are verified, but not all that were asked for.
+void interruptedWarnings(const synth::LinearAssembly& la, std::vector<std::string>& out) {
+  const auto check = [&](const synth::ComponentModes* c, const std::string& name) {
+    if (c && c->interrupted())
+      out.push_back(name + ": component " + c->name + " is from an interrupted extraction (" +
+                    c->statusMessage + "); rerun flexdyn modes for the rest");
+  };
+  check(la.station().component.get(), la.station().name);
+  for (std::size_t j = 0; j < la.appendageCount(); ++j)
+    check(la.appendage(j).component.get(), la.appendage(j).name);
+}
+
+} // namespace
 
 SimulationSetup buildSimulation(const Scenario& s) {
   if (!s.simulation.present)
@@ -620,6 +637,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
   }
   if (std::string w = stepWarning(la, out.options, out.units); !w.empty())
     out.warnings.push_back(std::move(w));
+  interruptedWarnings(la, out.warnings);
   return out;
 }
 

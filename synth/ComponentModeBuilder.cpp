@@ -9,6 +9,7 @@
 #include "synth/detail/BasicAxes.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -130,6 +131,50 @@ std::string mechanismMessage(const fem::ConstrainedSystem& a, const MatrixXd& ze
   return s.str();
 }
 
+/// The extraction's numerical warnings (ModeExtractionReport::warnings): the first factor's
+/// pivot ratio past its `r` rigid-body pivots, and a first elastic mode far below the second.
+void numericalWarnings(const fem::ConstrainedSystem& a, const eig::RealModeResult& res, Index r,
+                       const VectorXd& f, const MatrixXd& Phi, ModeExtractionReport& rep) {
+  const auto dof = [&](Index i) { return fem::toString(a.dofs[static_cast<std::size_t>(i)]); };
+  const auto& small = res.smallestPivots;
+  if (static_cast<Index>(small.size()) > r && res.largestPivot.value > 0) {
+    const eig::FactorPivot& soft = small[static_cast<std::size_t>(r)];
+    rep.reciprocalCondition = soft.value / res.largestPivot.value;
+    if (rep.reciprocalCondition < kConditionWarning) {
+      std::ostringstream s;
+      s.precision(3);
+      s << "extreme stiffness ratio: the pivots of K - sigma M span " << 1 / rep.reciprocalCondition
+        << " (rcond " << rep.reciprocalCondition << (r ? ", the rigid-body pivots aside" : "")
+        << "), from " << dof(res.largestPivot.dof) << " (stiffest, " << res.largestPivot.value
+        << ") to " << dof(soft.dof) << " (softest, " << soft.value
+        << "): the lowest eigenvalues may keep as few as "
+        << std::max(0.0, std::log10(rep.reciprocalCondition / 2.2e-16))
+        << " sound digits (a bound, often pessimistic); look for a very stiff spring or element "
+           "at "
+        << dof(res.largestPivot.dof) << " (a rigid link is better an RBE2 than a stiff element)";
+      rep.warnings.push_back(s.str());
+    }
+  }
+  // The elastic modes below the first jump of 1/kNearMechanismGap between neighbours.
+  Index soft = 0;
+  for (Index j = r + 1; j < f.size() && soft == 0; ++j)
+    if (f[j - 1] > 0 && f[j - 1] < kNearMechanismGap * f[j]) soft = j - r;
+  for (Index k = 0; k < std::min<Index>(soft, 3); ++k) {
+    const Index m = r + k;
+    Index most = 0;
+    Phi.col(m).cwiseAbs().maxCoeff(&most);
+    std::ostringstream s;
+    s.precision(4);
+    s << "near-mechanism: elastic mode " << m + 1 << " at " << f[m] << " Hz";
+    if (soft > 1) s << " (one of " << soft << ")";
+    s << " is " << f[m] / f[r + soft] << " of the next stiffer one (mode " << r + soft + 1 << ", "
+      << f[r + soft] << " Hz); it moves " << dof(most)
+      << " most: a very soft spring or a nearly free part (a missing connection, a released "
+         "DOF)?";
+    rep.warnings.push_back(s.str());
+  }
+}
+
 eig::Normalization normalizationOf(const std::string& how, const std::vector<Dof>& dofs) {
   if (how == "mass") return eig::Normalization::mass();
   if (how == "max") return eig::Normalization::max();
@@ -195,6 +240,7 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
 
   eig::RealModeOptions ro;
   ro.progress = o.progress;
+  ro.interrupt = o.interrupt;
   // The deck's PRELOAD cards stiffen (or soften) the structure: K + K_G (Figure 26).
   const SparseMatrix K = a.KG.nonZeros() > 0 ? SparseMatrix(a.K + a.KG) : a.K;
   std::optional<eig::RealModeSolver> solver; // the default engine, unless o.engine is set
@@ -229,7 +275,27 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
       "structure is unstable and has no vibration mode there";
   if (res.status == eig::SolveStatus::IndefiniteStiffness)
     throw ModeExtractionError("eigensolver: " + res.message + kUnstable);
-  if (!res.ok()) throw ModeExtractionError(std::string("eigensolver: ") + res.message);
+  if (res.status == eig::SolveStatus::Interrupted) {
+    // Something elastic must be verified: the rigid-body modes alone tell nothing new.
+    const Index elasticFound =
+        request.kind == eig::ModeRequest::Kind::Band ? res.size() : res.size() - r;
+    if (elasticFound < 1)
+      throw ModeExtractionInterrupted("eigensolver: " + res.message +
+                                      ": no elastic mode verified yet, nothing to keep");
+    c.status = "interrupted";
+    std::ostringstream s;
+    s << res.size() << " modes below " << eig::frequencyHz(res.sturmUpper)
+      << " Hz, verified by the Sturm count; asked for ";
+    if (request.kind == eig::ModeRequest::Kind::Lowest)
+      s << "the lowest " << requested;
+    else if (request.kind == eig::ModeRequest::Kind::BelowFrequency)
+      s << "every mode below " << request.upperHz << " Hz";
+    else
+      s << "every mode in [" << request.lowerHz << ", " << request.upperHz << "] Hz";
+    c.statusMessage = "interrupted: " + s.str();
+  } else if (!res.ok()) {
+    throw ModeExtractionError(std::string("eigensolver: ") + res.message);
+  }
 
   Index zeros = eig::countZeroModes(res.frequenciesHz, 1e-4);
   if (request.kind != eig::ModeRequest::Kind::Band && res.size() <= r)
@@ -271,6 +337,7 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   if (r > 0) // keep the elastic modes exactly M-orthogonal to the built rigid ones
     Phi.rightCols(elastic) -= rigid * (rigid.transpose() * (a.M * Phi.rightCols(elastic)));
   rep.maxBackwardError = res.backwardErrors.size() ? res.backwardErrors.maxCoeff() : 0.0;
+  numericalWarnings(a, res, r, f, Phi, rep);
   c.rigidBodyModes = static_cast<int>(r);
   c.sturmCount = res.sturmCount;
 

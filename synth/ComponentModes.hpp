@@ -150,11 +150,11 @@ struct ComponentModes {
   double spinRate = 0;                       // rad per units_time
   Units units;
   Nodes nodes;
-  std::vector<Dof> dofs;            // row order of `shapes` and of `mass`
-  Eigen::VectorXd frequencyHz;      // ascending
-  Eigen::VectorXd generalizedMass;  // phi^T M phi of each stored shape
-  Eigen::VectorXd damping;          // structural damping g per mode
-  Eigen::MatrixXd shapes;           // n_dof x n_modes
+  std::vector<Dof> dofs;           // row order of `shapes` and of `mass`
+  Eigen::VectorXd frequencyHz;     // ascending
+  Eigen::VectorXd generalizedMass; // phi^T M phi of each stored shape
+  Eigen::VectorXd damping;         // structural damping g per mode
+  Eigen::MatrixXd shapes;          // n_dof x n_modes
   /// Modal viscous damping phi^T B phi of the stored shapes (n_modes x n_modes) when the deck
   /// has CDAMP dampers; absent otherwise (and in databases written without it).
   std::optional<Eigen::MatrixXd> viscousDamping;
@@ -170,6 +170,11 @@ struct ComponentModes {
   std::optional<CampbellTable> campbell;    // spinning: frequencies against spin rate
   std::optional<GeometricStiffness> geometricStiffness; // cantilever: spin-stiffening invariants
   Provenance provenance;
+  /// "complete", or "interrupted": the extraction was stopped (SIGINT, SIGTERM) and holds what
+  /// was verified by then; statusMessage says what is missing. Older databases: "complete".
+  std::string status = "complete";
+  std::string statusMessage;
+  bool interrupted() const { return status == "interrupted"; }
 };
 
 /// Whether stored mode m (0-based) is elastic: not one of the leading `rigidBodyModes` (6 for a

@@ -6,6 +6,38 @@
 
 namespace flexdyn::eig::detail {
 
+std::string arpackFailure(const ArnoldiRun& run, int nev, int ncv) {
+  const std::string sizes = " (nev = " + std::to_string(nev) + ", ncv = " + std::to_string(ncv) +
+                            ", " + std::to_string(run.iterations) + " restarts)";
+  if (run.info == 3)
+    return "ARPACK dnaupd info = 3: no shifts could be applied in an implicit restart" + sizes +
+           "; a larger basis (ncv) relative to nev usually cures it";
+  if (run.info == -8)
+    return "ARPACK dnaupd info = -8: LAPACK's eigenvalue computation of the Hessenberg matrix "
+           "failed" +
+           sizes + "; the operator may hold NaN or overflowing values: check the shift's factor";
+  if (run.info == -9) return "ARPACK dnaupd info = -9: the start vector is zero" + sizes;
+  if (run.info == -9999)
+    return "ARPACK dnaupd info = -9999: no Arnoldi factorisation could be built" + sizes +
+           ": the operator's range is smaller than the basis (a model with few DOFs carrying "
+           "mass), or it returns NaN";
+  if (run.info < 0)
+    return "ARPACK dnaupd info = " + std::to_string(run.info) +
+           ": an argument is out of range (an internal error: please report it)" + sizes;
+  if (run.extractInfo == -14)
+    return "ARPACK dneupd info = -14: no eigenvalue converged to the tolerance" + sizes +
+           "; raise the restart limit or loosen the tolerance";
+  if (run.extractInfo == -8 || run.extractInfo == -9)
+    return "ARPACK dneupd info = " + std::to_string(run.extractInfo) +
+           ": LAPACK failed on the Schur form or its eigenvectors" + sizes +
+           "; the converged Ritz values are ill-conditioned (a defective pair, e.g. at a "
+           "critical spin rate where two frequencies meet)";
+  if (run.extractInfo != 0)
+    return "ARPACK dneupd info = " + std::to_string(run.extractInfo) + sizes +
+           ": the eigenvector extraction failed (an internal error: please report it)";
+  return "";
+}
+
 ArnoldiRun runArnoldi(Eigen::Index N, const RealOperator& op, int nev, int ncv, double tolerance,
                       int maxIterations, const Eigen::VectorXd& start) {
   const int n = static_cast<int>(N);

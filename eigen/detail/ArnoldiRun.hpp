@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include <functional>
+#include <string>
 
 namespace flexdyn::eig::detail {
 
@@ -21,6 +22,10 @@ struct ArnoldiRun {
   int info = 0;        ///< dnaupd info: 0 ok, 1 max iterations, 3 no shifts, < 0 error
   int extractInfo = 0; ///< dneupd info
 };
+
+/// What an ARPACK failure of `run` (info < 0 or 3, extractInfo ≠ 0) means, from ARPACK's
+/// documentation of dnaupd and dneupd, and what to do about it; "" if there is none.
+std::string arpackFailure(const ArnoldiRun& run, int nev, int ncv);
 
 /// The `nev` eigenvalues of OP of largest modulus (a conjugate pair may make it nev + 1).
 /// Requires nev + 2 ≤ ncv ≤ N.

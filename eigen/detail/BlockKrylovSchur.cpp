@@ -270,7 +270,7 @@ BlockKrylovRun runBlockKrylovSchur(const ShiftInvertOperator& op,
     run.complete = conv == nev;
     if (run.complete) break;
     if (!full) continue;
-    if (run.restarts >= o.maxRestarts) break;
+    if (run.restarts >= o.maxRestarts || (o.interrupt && *o.interrupt)) break;
     ++run.restarts;
     const Index p = std::min<Index>(keep, theta.size());
     MatrixXd Sp(S.rows(), p);

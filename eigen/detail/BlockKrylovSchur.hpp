@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include <csignal>
 #include <cstdint>
 
 namespace flexdyn::eig::detail {
@@ -39,6 +40,8 @@ struct BlockKrylovOptions {
   double tolerance = 1e-14; ///< ‖OP y − θ y‖_M ≤ tol·|θ|
   int maxRestarts = 200;
   std::uint64_t seed = 1; ///< random start block (deterministic)
+  /// Nonzero (a signal's number) ends the run at its next restart, with what has converged.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
 };
 
 struct BlockKrylovRun {

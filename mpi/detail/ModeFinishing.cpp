@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace flexdyn::mpi::detail {
 
@@ -66,8 +65,7 @@ void finishModes(const SparseMatrix& K, const SparseMatrix& M, const FinishingSc
     p.phi.cwiseAbs().maxCoeff(&imax);
     if (p.phi(imax) < 0.0) p.phi = -p.phi; // sign: largest component positive
     res.eigenvalues(c) = p.lambda;
-    res.frequenciesHz(c) =
-        std::copysign(std::sqrt(std::abs(p.lambda)), p.lambda) / (2.0 * std::numbers::pi);
+    res.frequenciesHz(c) = eig::frequencyHz(p.lambda);
     const double r = (K * p.phi - p.lambda * (M * p.phi)).norm(); // 0 / 0 if K = 0, λ = 0
     res.backwardErrors(c) =
         r > 0 ? r / ((scales.normK + std::abs(p.lambda) * scales.normM) * p.phi.norm()) : 0.0;

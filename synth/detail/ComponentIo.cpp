@@ -559,6 +559,8 @@ void validate(const ComponentModes& c, const std::string& file) {
                "rigid_body_modes " + std::to_string(c.rigidBodyModes) +
                    " is not within 0..n_modes (" + std::to_string(nModes) + ")");
   if (c.sturmCount) ck.in("@sturm_count").require(*c.sturmCount >= 0, "sturm_count is negative");
+  ck.in("@status").require(c.status == "complete" || c.status == "interrupted",
+                           "status '" + c.status + "' is not complete or interrupted");
 
   if (const auto& p = c.participation) {
     ck.in("participation/modal_force").size(p->modalForce.rows(), nModes, "rows (n_modes)");
@@ -628,6 +630,8 @@ void writeComponentGroup(const Object& components, const ComponentModes& c) {
   writeAttribute(g, "creator", c.provenance.creator);
   writeAttribute(g, "created_utc", utcNow());
   writeAttribute(g, "hdf5_version", libraryVersion());
+  writeAttribute(g, "status", c.status);
+  if (!c.statusMessage.empty()) writeAttribute(g, "status_message", c.statusMessage);
 
   {
     Object nodes = createGroup(g, "nodes");
@@ -714,6 +718,8 @@ ComponentModes readComponentGroup(const Object& g, const std::string& name, cons
   if (hasAttribute(g, "sturm_count")) c.sturmCount = readIntAttribute(g, "sturm_count");
   c.provenance = {optionalString(g, "creator"), optionalString(g, "created_utc"),
                   optionalString(g, "hdf5_version")};
+  if (hasAttribute(g, "status")) c.status = readStringAttribute(g, "status");
+  c.statusMessage = optionalString(g, "status_message");
 
   {
     const Object nodes = openChild(g, "nodes");

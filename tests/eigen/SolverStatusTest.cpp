@@ -1,11 +1,13 @@
 // Numerical failures come back as statuses, bad arguments as EigenArgumentError.
 #include "eigen/EigenError.hpp"
 #include "eigen/RealModeSolver.hpp"
+#include "eigen/detail/ArnoldiRun.hpp"
 
 #include "BeamMatrices.hpp"
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <limits>
 
 using namespace flexdyn::eig;
@@ -92,4 +94,71 @@ TEST(SolverStatus, ZeroModeCounting) {
   Eigen::VectorXd elastic(3);
   elastic << 1.0, 2.0, 3.0;
   EXPECT_EQ(countZeroModes(elastic), 0);
+}
+
+// RealModeOptions::interrupt: the sweep stops at its next restart or slice and returns the
+// modes of the slices its Sturm counts verified, no others.
+TEST(SolverStatus, AnInterruptedSweepKeepsTheVerifiedSlicesOnly) {
+  const auto b = planarBeam(200, 1.0, 1.0, 1.0, MassModel::Consistent, Support::Cantilever);
+  RealModeOptions opts;
+  opts.maxNevPerRun = 30; // 120 modes: several slices
+  const RealModeResult whole = RealModeSolver(b.K, b.M, opts).lowest(120);
+  ASSERT_TRUE(whole.ok()) << whole.message;
+
+  volatile std::sig_atomic_t flag = 0;
+  opts.interrupt = &flag;
+  opts.progress = [&](const std::string& line) { // a signal once the first slice is verified
+    if (line.find("all found") != std::string::npos) flag = 2;
+  };
+  const RealModeResult r = RealModeSolver(b.K, b.M, opts).lowest(120);
+  EXPECT_EQ(r.status, SolveStatus::Interrupted) << r.message;
+  EXPECT_NE(r.message.find("interrupted"), std::string::npos) << r.message;
+  ASSERT_GT(r.size(), 0);
+  ASSERT_LT(r.size(), 120);
+  EXPECT_EQ(r.sturmCount, r.size());
+  // The verified slice is [sturmLower, sturmUpper): a dense solve counts as many eigenvalues
+  // below its top (an independent reference for the count).
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(
+      Eigen::MatrixXd(b.K), Eigen::MatrixXd(b.M), Eigen::EigenvaluesOnly);
+  EXPECT_EQ((dense.eigenvalues().array() < r.sturmUpper).count(), r.size());
+  // They are the lowest modes, as the uninterrupted solve finds them.
+  for (Eigen::Index j = 0; j < r.size(); ++j) {
+    EXPECT_NEAR(r.eigenvalues(j), whole.eigenvalues(j), 1e-10 * whole.eigenvalues(j)) << j;
+    EXPECT_GT(std::abs(r.shapes.col(j).dot(b.M * whole.shapes.col(j))), 1 - 1e-8) << j;
+    EXPECT_LT(r.backwardErrors(j), 1e-12) << j;
+  }
+}
+
+TEST(SolverStatus, AnInterruptBeforeAnySliceKeepsNothing) {
+  const auto b = planarBeam(40, 1.0, 1.0, 1.0, MassModel::Consistent, Support::Cantilever);
+  volatile std::sig_atomic_t flag = 15;
+  RealModeOptions opts;
+  opts.interrupt = &flag;
+  const RealModeResult r = RealModeSolver(b.K, b.M, opts).lowest(10);
+  EXPECT_EQ(r.status, SolveStatus::Interrupted) << r.message;
+  EXPECT_EQ(r.size(), 0);
+  EXPECT_EQ(r.sturmCount, 0);
+}
+
+// ARPACK's failures come back with the routine, its info and what it means: a zero start
+// vector is dnaupd's info = -9 (ARPACK's documentation of dnaupd).
+TEST(SolverStatus, ArpackFailureIsNamedWithItsInfo) {
+  namespace arnoldi = flexdyn::eig::detail;
+  const Eigen::Index n = 20;
+  const arnoldi::RealOperator op = [&](const double* x, double* y) {
+    for (Eigen::Index i = 0; i < n; ++i) y[i] = (1.0 + static_cast<double>(i)) * x[i];
+  };
+  const arnoldi::ArnoldiRun run =
+      arnoldi::runArnoldi(n, op, 4, 10, 1e-12, 100, Eigen::VectorXd::Zero(n));
+  EXPECT_EQ(run.info, -9);
+  const std::string m = arnoldi::arpackFailure(run, 4, 10);
+  EXPECT_NE(m.find("dnaupd info = -9"), std::string::npos) << m;
+  EXPECT_NE(m.find("start vector is zero"), std::string::npos) << m;
+  EXPECT_NE(m.find("nev = 4, ncv = 10"), std::string::npos) << m;
+  // A good start vector: no failure to name.
+  const arnoldi::ArnoldiRun good =
+      arnoldi::runArnoldi(n, op, 4, 10, 1e-12, 100, Eigen::VectorXd::Ones(n));
+  EXPECT_EQ(good.info, 0);
+  EXPECT_EQ(arnoldi::arpackFailure(good, 4, 10), "");
+  EXPECT_EQ(good.converged, 4);
 }

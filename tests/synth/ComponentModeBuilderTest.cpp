@@ -281,9 +281,9 @@ TEST(ComponentModeBuilder, UnitTipNormalisationGivesQuarterMass) {
   for (Index j = 0; j < 5; ++j) EXPECT_NEAR(c.shapes(tip, j), 1.0, 1e-12);
 }
 
-TEST(ComponentModeBuilder, MechanismIsReportedWithItsDofs) {
-  // Two free beams joined at coincident grids 11/12 by an RBE2 on translations only: a hinge
-  // free in all three rotations adds three zero modes beyond the six rigid-body motions.
+/// Two free aluminium beams of 1 m, 10 CBARs each, along x: grids 1-11 and 12-22, with grids
+/// 11 and 12 coincident (to be joined), coupled mass.
+std::string twoFreeBeams() {
   std::string deck = "$ flexdyn units: length=m mass=kg time=s force=N\nPARAM,COUPMASS,1\n"
                      "MAT1,1,7.0E10,,0.3,2700.\nPBAR,1,1,0.01,2.0E-5,3.0E-5,1.0E-5\n";
   for (int i = 0; i <= 10; ++i)
@@ -296,6 +296,13 @@ TEST(ComponentModeBuilder, MechanismIsReportedWithItsDofs) {
   for (int i = 0; i < 10; ++i)
     deck += "CBAR," + std::to_string(i + 21) + ",1," + std::to_string(i + 12) + "," +
             std::to_string(i + 13) + ",0.,1.,0.\n";
+  return deck;
+}
+
+TEST(ComponentModeBuilder, MechanismIsReportedWithItsDofs) {
+  // Two free beams joined at coincident grids 11/12 by an RBE2 on translations only: a hinge
+  // free in all three rotations adds three zero modes beyond the six rigid-body motions.
+  std::string deck = twoFreeBeams();
   deck += "RBE2,99,11,123,12\n";
   const fem::Model model = fem::readDeckText(deck, "hinge.bdf");
   synth::ModeExtractionOptions o;
@@ -394,4 +401,68 @@ TEST(ComponentModeBuilder, EigrlInTheDeckSuppliesTheRequest) {
   EXPECT_NEAR(c.frequencyHz[0], 2.0, 2e-3);
   o.nmodes = 2; // the option overrides the EIGRL
   EXPECT_EQ(synth::extractComponentModes(model, o).frequencyHz.size(), 2);
+}
+
+// Numerical faults that do not stop the extraction are named (issue 16): a soft hinge between
+// two beams, whose three rotations are held by springs three to five orders weaker than the
+// beams; and a spring to ground 10^25 times stiffer than the beam it holds.
+TEST(ComponentModeBuilder, NearMechanismIsNamedWithItsDofs) {
+  std::string deck = twoFreeBeams();
+  deck += "RBE2,99,11,123,12\n";
+  // The beams bend at 811 Hz (free-free, EI/L = 1.4e6 N m); the springs let the hinge twist
+  // at about 2 Hz (10 N m/rad on a polar inertia of 0.07 kg m^2) and bend at about 2.4 Hz.
+  for (int c = 4; c <= 6; ++c)
+    deck += "CELAS2," + std::to_string(900 + c) + "," + (c == 4 ? "10." : "1000.") + ",11," +
+            std::to_string(c) + ",12," + std::to_string(c) + "\n";
+  synth::ModeExtractionOptions o;
+  o.component = "soft";
+  o.nmodes = 14;
+  synth::ModeExtractionReport rep;
+  const synth::ComponentModes c =
+      synth::extractComponentModes(fem::readDeckText(deck, "soft.bdf"), o, &rep);
+  EXPECT_EQ(c.rigidBodyModes, 6);
+  ASSERT_EQ(rep.warnings.size(), 3u) << (rep.warnings.empty() ? "" : rep.warnings[0]);
+  for (const std::string& w : rep.warnings) {
+    EXPECT_NE(w.find("near-mechanism"), std::string::npos) << w;
+    EXPECT_NE(w.find("(one of 3)"), std::string::npos) << w;
+    EXPECT_NE(w.find("mode 10"), std::string::npos) << w; // the first stiff elastic mode
+  }
+  EXPECT_NE(rep.warnings[0].find("elastic mode 7"), std::string::npos) << rep.warnings[0];
+  // The soft modes are the hinge's: 1e-2 or less of the beams' bending.
+  EXPECT_LT(c.frequencyHz[8], 1e-2 * c.frequencyHz[9]);
+  EXPECT_GT(c.frequencyHz[6], 0.0);
+  // Joined rigidly, the beams have none.
+  deck.erase(deck.find("CELAS2"));
+  deck.replace(deck.find("RBE2,99,11,123,12"), 17, "RBE2,99,11,123456,12");
+  synth::ModeExtractionReport stiff;
+  synth::extractComponentModes(fem::readDeckText(deck, "joined.bdf"), o, &stiff);
+  EXPECT_TRUE(stiff.warnings.empty()) << stiff.warnings[0];
+  EXPECT_GT(stiff.reciprocalCondition, 1e-10);
+}
+
+TEST(ComponentModeBuilder, ExtremeStiffnessRatioIsNamedFromTheFactorsPivots) {
+  fem::UniformBeamSpec s;
+  s.elements = 20;
+  s.boundary = fem::UniformBeamSpec::Boundary::Cantilever;
+  s.planar = true;
+  std::string deck = fem::uniformBeamDeck(s);
+  deck.insert(deck.find("ENDDATA"), "CELAS2,900,1.0E25,21,2\n"); // the tip, nearly clamped
+  synth::ModeExtractionOptions o;
+  o.component = "stiff";
+  o.nmodes = 4;
+  synth::ModeExtractionReport rep;
+  synth::extractComponentModes(fem::readDeckText(deck, "stiff.bdf"), o, &rep);
+  ASSERT_EQ(rep.warnings.size(), 1u);
+  const std::string& w = rep.warnings[0];
+  EXPECT_NE(w.find("extreme stiffness ratio"), std::string::npos) << w;
+  EXPECT_NE(w.find("GRID 21 C2 (stiffest"), std::string::npos) << w;
+  EXPECT_LT(rep.reciprocalCondition, 1e-13);
+  // rcond is the pivots' ratio: the spring's pivot is at least the spring rate.
+  EXPECT_LE(rep.solve.largestPivot.value, 1.01e25 + 1e20);
+  EXPECT_GE(rep.solve.largestPivot.value, 1e25);
+  // The same beam without the spring is well conditioned, and not warned of.
+  synth::ModeExtractionReport plain;
+  synth::extractComponentModes(fem::readDeckText(fem::uniformBeamDeck(s), "plain.bdf"), o, &plain);
+  EXPECT_TRUE(plain.warnings.empty());
+  EXPECT_GT(plain.reciprocalCondition, 1e-8);
 }

@@ -85,6 +85,7 @@ int runInspect(const std::vector<std::string>& args) {
   for (const synth::ComponentModes& c : comps) {
     std::cout << "\n" << c.name << ": " << c.sourceDeck << ", normalization " << c.normalization;
     if (c.sturmCount) std::cout << ", Sturm count " << *c.sturmCount;
+    if (c.interrupted()) std::cout << "\n  status interrupted: " << c.statusMessage;
     std::cout << "\n";
     printModeTable(std::cout, c);
     printComplexModeTable(std::cout, c);

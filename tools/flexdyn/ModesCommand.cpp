@@ -2,6 +2,7 @@
 // database (DESIGN.md "CLI"); --export-matrices writes the a-set K, M, K_G as Matrix Market.
 #include "AtomicOutput.hpp"
 #include "DeckInput.hpp"
+#include "InterruptSignals.hpp"
 #include "MatrixExport.hpp"
 #include "ModeEngine.hpp"
 #include "ModeTable.hpp"
@@ -245,19 +246,42 @@ int runModes(const std::vector<std::string>& args) {
   }
   if (!vm.count("out")) return 0;
 
+  // SIGINT, SIGTERM: the sweep stops at its next restart and the verified modes are written,
+  // marked interrupted; the stages not yet begun are left out. (Not under MPI: every rank would
+  // have to stop at the same point.)
+  std::optional<InterruptSignals> signals;
+  if (!engine.distributed()) {
+    signals.emplace();
+    o.interrupt = signals->flag();
+  }
+  const auto stopped = [&](synth::ComponentModes& c, const std::string& missing) {
+    if (!signals || !*signals->flag()) return false;
+    c.statusMessage =
+        (c.interrupted() ? c.statusMessage : "interrupted: the real modes are complete") + "; " +
+        missing + " not computed";
+    c.status = "interrupted";
+    return true;
+  };
+
   synth::ModeExtractionReport report;
-  synth::ComponentModes c = [&] {
-    try {
-      return synth::extractComponentModes(model, g, a, o, &report);
-    } catch (const synth::ModeExtractionError& e) { // name the deck
-      throw synth::ModeExtractionError(model.source + ": " + e.what());
-    }
-  }();
+  std::optional<synth::ComponentModes> extracted;
+  try {
+    extracted = synth::extractComponentModes(model, g, a, o, &report);
+  } catch (const synth::ModeExtractionInterrupted& e) {
+    std::cerr << "flexdyn modes: " << e.what() << "; " << vm["out"].as<std::string>()
+              << " is unchanged\n";
+    return signals->exitCode();
+  } catch (const synth::ModeExtractionError& e) { // name the deck
+    throw synth::ModeExtractionError(model.source + ": " + e.what());
+  }
+  synth::ComponentModes& c = *extracted;
+  for (const std::string& w : report.warnings) std::cerr << "flexdyn modes: warning: " << w << '\n';
   c.provenance.creator = "flexdyn " FLEXDYN_VERSION " modes";
   if (!engine.isRoot()) return 0; // rank 0 writes the database
 
   std::optional<synth::GeometricStiffnessReport> stiffReport;
-  if (c.boundary == synth::Boundary::Cantilever && !vm.count("no-geometric-stiffness")) {
+  if (c.boundary == synth::Boundary::Cantilever && !vm.count("no-geometric-stiffness") &&
+      !stopped(c, "the geometric stiffness invariants")) {
     if (!quiet) std::cerr << "flexdyn modes: geometric stiffness invariants (12 unit loads)\n";
     stiffReport.emplace();
     try {
@@ -268,7 +292,7 @@ int runModes(const std::vector<std::string>& args) {
   }
 
   synth::ComplexModeReport spinReport;
-  if (spin) {
+  if (spin && !stopped(c, "the complex modes")) {
     if (report.rigidBodyMotions > 0)
       throw synth::ModeExtractionError(
           model.source + ": complex modes of a component that can move rigidly (" +
@@ -321,8 +345,11 @@ int runModes(const std::vector<std::string>& args) {
                                        "many or more)\n"
                                  : std::string())
             << "Sturm count " << report.solve.sturmCount << " below the top shift; max backward"
-            << " error " << report.maxBackwardError << "; " << report.solve.factorizations
-            << " factorisations, " << report.solve.seconds << " s\n";
+            << " error " << report.maxBackwardError;
+  if (!std::isnan(report.reciprocalCondition))
+    std::cout << "; pivot rcond " << report.reciprocalCondition;
+  std::cout << "; " << report.solve.factorizations << " factorisations, " << report.solve.seconds
+            << " s\n";
   if (prestress) std::cout << fem::describe(*prestress) << '\n';
   printModeTable(std::cout, c);
   if (stiffReport)
@@ -331,7 +358,8 @@ int runModes(const std::vector<std::string>& args) {
               << ", compression up to " << stiffReport->maxCompression << "), "
               << stiffReport->seconds << " s\n";
   else if (c.boundary == synth::Boundary::Cantilever)
-    std::cout << "geometric stiffness invariants: not computed (--no-geometric-stiffness)\n";
+    std::cout << "geometric stiffness invariants: not computed ("
+              << (c.interrupted() ? "interrupted" : "--no-geometric-stiffness") << ")\n";
   if (c.complexModes) printComplexSolve(std::cout, *c.complexModes, spinReport);
   printComplexModeTable(std::cout, c);
   if (c.campbell) {
@@ -343,7 +371,10 @@ int runModes(const std::vector<std::string>& args) {
     std::cout << "Campbell table (" << c.campbell->spinRates.size() << " spin rates) -> "
               << csv.string() << '\n';
   }
-  return 0;
+  if (c.interrupted())
+    std::cerr << "flexdyn modes: " << c.statusMessage << "; wrote " << out.string()
+              << " (component " << c.name << ", status = interrupted)\n";
+  return signals && *signals->flag() ? signals->exitCode() : 0;
 }
 
 } // namespace flexdyn::cli

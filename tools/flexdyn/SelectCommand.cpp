@@ -138,6 +138,10 @@ int runSelect(const std::vector<std::string>& args) {
     throw std::runtime_error(dbPath + ": no component '" + name +
                              "' (components: " + componentList(db) + ")");
   synth::ComponentModes c = db.readComponent(name);
+  if (c.interrupted())
+    std::cerr << "flexdyn select: warning: component '" << name
+              << "' is from an interrupted extraction (" << c.statusMessage
+              << "): the ranking covers the modes it holds\n";
 
   try {
     const bool gain = vm.count("forcing") || vm.count("attach") || criterion == "gain";
