@@ -6,6 +6,7 @@ int runSummary(const std::vector<std::string>& args);
 int runMesh(const std::vector<std::string>& args);
 int runPlot(const std::vector<std::string>& args);
 int runPeaks(const std::vector<std::string>& args);
+int runReport(const std::vector<std::string>& args);
 int runSimulate(const std::vector<std::string>& args);
 int runSystemModes(const std::vector<std::string>& args);
 int runTransient(const std::vector<std::string>& args);
@@ -31,6 +32,7 @@ const std::vector<Command>& commands() {
       {"mesh", "write a generated model (beam, lattice, t-beam, station) as decks", runMesh},
       {"plot", "PNG/SVG time histories of a results file through gnuplot", runPlot},
       {"peaks", "peak |value|, sign and time of each time history of a results file", runPeaks},
+      {"report", "one self-contained HTML loads report of a simulate results file", runReport},
   };
   return list;
 }
