@@ -264,6 +264,7 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
     request.count = std::min(std::max<int>(requested, static_cast<int>(r) + 1), finite);
   }
   eig::RealModeResult res = solver ? solver->solve(request) : o.engine(K, a.M, request, ro);
+  solver.reset(); // its factor and matrix copies go before the shapes are copied below
   if (res.status == eig::SolveStatus::FactorizationFailed)
     throw ModeExtractionError(
         "eigensolver: " + res.message +
@@ -333,6 +334,7 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
   Phi.leftCols(r) = rigid;
   f.head(r).setZero();
   Phi.rightCols(elastic) = res.shapes.middleCols(firstElastic, elastic);
+  res.shapes = MatrixXd(); // held once: Phi, then c.shapes
   f.tail(elastic) = res.frequenciesHz.segment(firstElastic, elastic);
   if (r > 0) // keep the elastic modes exactly M-orthogonal to the built rigid ones
     Phi.rightCols(elastic) -= rigid * (rigid.transpose() * (a.M * Phi.rightCols(elastic)));
@@ -343,7 +345,11 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
 
   // Every grid's six DOFs, in basic axes.
   const SparseMatrix B = detail::toBasic(model, g.dofs);
-  c.shapes = B * (a.T * Phi);
+  {
+    const MatrixXd gShapes = a.T * Phi;
+    Phi = MatrixXd();
+    c.shapes = B * gShapes;
+  }
   c.mass = SparseMatrix(B * g.M * SparseMatrix(B.transpose()));
   c.dofs.reserve(static_cast<size_t>(g.dofs.size()));
   for (Index i = 0; i < g.dofs.size(); ++i) {
@@ -365,7 +371,6 @@ ComponentModes extractComponentModes(const fem::Model& model, const fem::Structu
     c.viscousDamping = MatrixXd(c.shapes.transpose() *
                                 (SparseMatrix(B * g.B * SparseMatrix(B.transpose())) * c.shapes));
   c.rigid = rigidBodyProperties(c.mass, c.dofs, c.nodes);
-  res.shapes.resize(0, 0);
   rep.solve = std::move(res);
   return c;
 }
