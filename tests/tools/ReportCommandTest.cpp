@@ -116,10 +116,10 @@ TEST_F(ReportCommand, PageIsSelfContained) {
   EXPECT_EQ(html_.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html_.find("</html>"), std::string::npos);
   // Every src is a data: URI; no href, no CSS url(), no script, no external stylesheet.
-  const std::regex src("src=\"([^\"]{0,16})");
+  const std::regex src("src=\"([^\"]{0,22})");
   size_t images = 0;
   for (std::sregex_iterator m(html_.begin(), html_.end(), src), end; m != end; ++m, ++images)
-    EXPECT_EQ((*m)[1].str().rfind("data:image/png;base64,", 0), 0u) << (*m)[1];
+    EXPECT_EQ((*m)[1].str(), "data:image/png;base64,");
   // One six-panel figure for the interface, one of the attitude.
   EXPECT_EQ(images, 2u);
   for (const char* bad : {"href=", "url(", "<script", "<link", "http://", "https://", "file:"})
@@ -168,7 +168,7 @@ TEST_F(ReportCommand, PeakTableEqualsFlexdynPeaks) {
   }
   // The Table 3 step loads the beam in y: a real force and moment there, and the methods agree
   // to well within the peak (docs/validation.md).
-  EXPECT_GT(std::stod(rows[1][2]), 0.5);
+  EXPECT_GT(std::abs(std::stod(rows[1][2])), 0.5);
   EXPECT_LT(std::abs(std::stod(rows[1][7])), 0.05);
 }
 

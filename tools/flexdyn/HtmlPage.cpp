@@ -7,7 +7,7 @@ namespace flexdyn::cli {
 namespace {
 
 constexpr const char* kStyle =
-    R"(body{font-family:sans-serif;margin:1.5em auto;max-width:1300px;color:#222}
+    R"(body{font-family:sans-serif;margin:1.5em auto;padding:0 1.2em;max-width:1300px;color:#222}
 h1{font-size:1.5em;border-bottom:2px solid #345}h2{font-size:1.25em;margin-top:1.6em;color:#234}
 h3{font-size:1.05em}table{border-collapse:collapse;margin:.6em 0;font-size:.85em}
 th,td{border:1px solid #bbb;padding:.2em .5em}th{background:#e8edf2;text-align:left}
