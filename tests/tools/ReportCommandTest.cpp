@@ -2,7 +2,7 @@
 // or network reference), its peak table equal to flexdyn peaks' CSV for the same file with the
 // methods' differences right, the listing at chosen times, banners for interrupted and failed
 // runs, one-line errors with nothing written; the page rendered by headless Chromium, every
-// image loaded; plot --layout panels.
+// image loaded; plot --layout panels; a hinged, driven run's listing equal to simulate's.
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
@@ -294,4 +294,32 @@ TEST_F(ReportCommand, PlotPanelsLayoutOneFigurePerInterface) {
   const Result bad = runFlexdyn("plot t3.h5 --layout grid --out p2", dir_);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--layout must be separate or panels"), std::string::npos) << bad.err;
+}
+
+TEST(ReportCommandHinged, ListingEqualsSimulatesWithHingeAndDrive) {
+  // Figure 47's hinged wing with its on-off drive, 10 s: hinge angles, rates and torques, the
+  // control loop's torque; the whole listing read back from the file equals simulate's.
+  const fs::path dir = flexdyn::test::emptyDirectory("flexdyn-report-hinged");
+  std::string scenario =
+      slurp(fs::path(FLEXDYN_SOURCE_DIR) / "data/scenarios/fig47_nonlinear_drive.toml");
+  const std::string from = "duration = 100.0";
+  ASSERT_NE(scenario.find(from), std::string::npos);
+  scenario.replace(scenario.find(from), from.size(), "duration = 10.0\nsummary_interval = 5.0");
+  std::ofstream(dir / "f47.toml") << scenario;
+  ASSERT_NO_FATAL_FAILURE(flexdyn::test::runFlexdynAll(
+      {"mesh station --out decks",
+       "modes decks/array.bdf --out station.h5 --component array --nmodes 17 --interface 1000 -q",
+       "simulate f47.toml --out f47.h5 -q --listing listing.txt",
+       "report f47.h5 --listing-times 10,5,0"},
+      dir));
+  const std::string page = slurp(dir / "f47.html");
+  const auto begin = page.find("<pre>") + 5, end = page.find("</pre>");
+  ASSERT_LT(begin, end);
+  std::string listing = slurp(dir / "listing.txt");
+  ASSERT_NE(listing.find("array_1 HINGE (DEG)"), std::string::npos);
+  ASSERT_NE(listing.find("DRIVER CONTROL TORQUE"), std::string::npos);
+  EXPECT_EQ(page.substr(begin, end - begin), listing); // nothing in it to escape
+  EXPECT_NE(page.find("alt=\"f47.h5: array_1 hinges\""), std::string::npos);
+  EXPECT_NE(page.find("holds no participation"), std::string::npos);
+  fs::remove_all(dir);
 }
