@@ -154,6 +154,10 @@ Model readDeck(const std::string& path) {
   return build(detail::lexDeckFile(path), path);
 }
 
+std::vector<std::string> deckFiles(const std::string& path) {
+  return detail::lexDeckFile(path).files;
+}
+
 std::vector<std::string> ignoredNotes(const Model& model) {
   std::vector<std::string> out;
   for (const IgnoredInput& i : model.ignored)

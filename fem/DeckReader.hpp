@@ -17,6 +17,10 @@ Model readDeck(const std::string& path);
 Model readDeckText(const std::string& text, const std::string& name,
                    const std::string& baseDir = ".");
 
+/// The files a deck reads: `path` first, then every file it INCLUDEs (recursively), in reading
+/// order, each named as the reader opens it. Throws DeckError as readDeck does for the INCLUDEs.
+std::vector<std::string> deckFiles(const std::string& path);
+
 /// One line per kind of input the reader skipped (Model::ignored), for stderr:
 /// "deck.bdf:3: note: PARAM,POST ignored (print and output control)", with ", 4 times" when
 /// it recurs.

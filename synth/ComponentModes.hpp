@@ -141,6 +141,7 @@ struct Provenance {
   std::string creator;     // e.g. "flexdyn 0.1.0 modes"
   std::string createdUtc;  // ISO 8601, set on write
   std::string hdf5Version; // HDF5 library that wrote the component, set on write
+  std::string cacheKey;    // a scenario's deck cache entry (solve/ComponentCache.hpp), or empty
 };
 
 struct ComponentModes {

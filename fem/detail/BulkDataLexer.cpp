@@ -60,6 +60,7 @@ std::vector<std::string> words(const std::string& s) {
 class LineCollector {
 public:
   std::vector<DeckLine> lines;
+  std::vector<std::string> files; // as named in messages, in reading order
 
   void addText(const std::string& text, const std::string& name, const fs::path& dir) {
     std::istringstream in(text);
@@ -86,6 +87,7 @@ public:
       throw DeckError(from, "cannot open " + what + " '" + name + "'");
     std::ostringstream text;
     text << in.rdbuf();
+    files.push_back(name);
     open_.push_back(canonical);
     addText(text.str(), name, path.parent_path());
     open_.pop_back();
@@ -273,14 +275,18 @@ LexedDeck split(const std::vector<DeckLine>& lines) {
 LexedDeck lexDeckFile(const std::string& path) {
   LineCollector c;
   c.addFile(path, path, SourceLocation{path, 0}, "deck file");
-  return split(c.lines);
+  LexedDeck deck = split(c.lines);
+  deck.files = std::move(c.files);
+  return deck;
 }
 
 LexedDeck lexDeckText(const std::string& text, const std::string& name,
                       const std::string& baseDir) {
   LineCollector c;
   c.addText(text, name, baseDir);
-  return split(c.lines);
+  LexedDeck deck = split(c.lines);
+  deck.files = std::move(c.files);
+  return deck;
 }
 
 } // namespace flexdyn::fem::detail

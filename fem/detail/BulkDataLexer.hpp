@@ -27,6 +27,7 @@ struct LexedDeck {
   std::vector<DeckLine> caseControl; // non-blank lines before BEGIN BULK, comments removed
   std::vector<RawCard> cards;
   std::vector<DeckLine> comments; // whole-line comments anywhere: the text after '$'
+  std::vector<std::string> files; // the deck and every file it INCLUDEs, in reading order
 };
 
 /// Reads the deck at `path` (named as given in messages) and every file it INCLUDEs.

@@ -630,6 +630,7 @@ void writeComponentGroup(const Object& components, const ComponentModes& c) {
   writeAttribute(g, "creator", c.provenance.creator);
   writeAttribute(g, "created_utc", utcNow());
   writeAttribute(g, "hdf5_version", libraryVersion());
+  if (!c.provenance.cacheKey.empty()) writeAttribute(g, "cache_key", c.provenance.cacheKey);
   writeAttribute(g, "status", c.status);
   if (!c.statusMessage.empty()) writeAttribute(g, "status_message", c.statusMessage);
 
@@ -717,7 +718,7 @@ ComponentModes readComponentGroup(const Object& g, const std::string& name, cons
   }
   if (hasAttribute(g, "sturm_count")) c.sturmCount = readIntAttribute(g, "sturm_count");
   c.provenance = {optionalString(g, "creator"), optionalString(g, "created_utc"),
-                  optionalString(g, "hdf5_version")};
+                  optionalString(g, "hdf5_version"), optionalString(g, "cache_key")};
   if (hasAttribute(g, "status")) c.status = readStringAttribute(g, "status");
   c.statusMessage = optionalString(g, "status_message");
 

@@ -1,4 +1,4 @@
-#include "OutputLock.hpp"
+#include "solve/OutputLock.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-namespace flexdyn::cli {
+namespace flexdyn::solve {
 
 OutputLock::OutputLock(const std::filesystem::path& target) {
   const std::filesystem::path dir =
@@ -35,4 +35,4 @@ OutputLock::~OutputLock() {
   if (fd_ >= 0) ::close(fd_); // releases the lock
 }
 
-} // namespace flexdyn::cli
+} // namespace flexdyn::solve
