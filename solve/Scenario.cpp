@@ -1,5 +1,6 @@
 #include "solve/Scenario.hpp"
 
+#include "solve/ComponentCache.hpp"
 #include "solve/detail/ControlSections.hpp"
 #include "solve/detail/SolverSections.hpp"
 #include "solve/detail/TomlTable.hpp"
@@ -9,8 +10,12 @@
 #include "synth/StationBoundary.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -80,14 +85,139 @@ ModeChoice readModes(TableReader& t) {
   return m;
 }
 
-ComponentRef readComponentRef(TableReader& t, const std::filesystem::path& scenarioFile) {
+std::filesystem::path resolved(TableReader& t, std::string_view key,
+                               const std::filesystem::path& scenarioFile) {
+  const std::string text = t.string(key);
+  if (text.empty()) t.fail(key, "empty path");
+  const std::filesystem::path p(text);
+  return p.is_absolute() ? p : scenarioFile.parent_path() / p;
+}
+
+std::optional<int> optionalInt(TableReader& t, std::string_view key) {
+  const auto v = t.optionalInteger(key);
+  if (v && (*v < 1 || *v > std::numeric_limits<int>::max())) t.fail(key, "must be >= 1");
+  return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
+}
+
+/// select = { target = 0.9, directions = ["y"] }, or one of threshold, fmax, modes, nmodes,
+/// each with an optional interface grid.
+DeckSelection readSelection(TableReader& t) {
+  DeckSelection d;
+  d.at = t.at();
+  const char* given = nullptr;
+  for (const char* k : {"target", "threshold", "fmax", "modes", "nmodes"})
+    if (t.has(k)) {
+      if (given)
+        t.fail(k, std::string("give one of target, threshold, fmax, modes, nmodes (") + given +
+                      " is given)");
+      given = k;
+    }
+  if (!given)
+    throw ScenarioError(d.at, t.path(), "give one of target, threshold, fmax, modes, nmodes");
+  const std::string k = given;
+  synth::SelectionRequest& r = d.request;
+  r.criterion = *synth::criterionFromString(k == "target" ? "mpf" : k == "modes" ? "list" : k);
+  if (k == "modes") {
+    const ModeChoice m = readModes(t);
+    if (m.kind != ModeChoice::Kind::List) t.fail("modes", "expected a list of mode numbers");
+    for (std::int64_t n : m.numbers) r.modes.push_back(n - 1);
+  } else if (k == "nmodes") {
+    r.nmodes = *optionalInt(t, "nmodes");
+  } else {
+    r.target = t.number(k);
+    if (!(r.target > 0) || (k != "fmax" && r.target > 1))
+      t.fail(k, k == "fmax" ? "must be a frequency > 0 [Hz]" : "must be in (0, 1]");
+  }
+  if (const toml::node* n = t.find("directions")) {
+    if (k != "target" && k != "threshold")
+      t.fail("directions", "directions go with target or threshold");
+    const auto* a = n->as_array();
+    if (!a) t.fail("directions", "expected a list such as [\"y\", \"rz\"]");
+    std::string list;
+    for (std::size_t i = 0; i < a->size(); ++i)
+      list += (i ? "," : "") +
+              detail::asString(*a->get(i), t.key("directions") + "[" + std::to_string(i + 1) + "]",
+                               t.file());
+    try {
+      d.directions = synth::parseDirections(list);
+    } catch (const std::exception& e) {
+      t.fail("directions", e.what());
+    }
+  }
+  d.interfaceGrid = t.optionalInteger("interface");
+  t.finish();
+  return d;
+}
+
+/// deck = "..." with `flexdyn modes`' options and a selection rule: the component is built into
+/// the scenario's cache database, "<scenario stem>.cache.h5" beside it, named after `name`.
+ComponentRef readDeckRef(TableReader& t, const std::filesystem::path& scenarioFile,
+                         const std::string& name) {
+  for (const char* k : {"database", "component"})
+    if (t.has(k)) t.fail(k, "give deck, or database and component, not both");
   ComponentRef r;
   r.section = t.path();
-  const std::string db = t.string("database");
-  if (db.empty()) t.fail("database", "empty path");
+  DeckSource d;
+  d.deck = resolved(t, "deck", scenarioFile);
+  d.deckAt = t.at("deck");
+  int requests = 0;
+  for (const char* k : {"nmodes", "fmax", "band"}) requests += t.has(k);
+  if (requests > 1)
+    t.fail(t.has("band") ? "band" : "fmax", "give at most one of nmodes, fmax, band");
+  d.nmodes = optionalInt(t, "nmodes");
+  d.fmax = t.optionalNumber("fmax");
+  if (d.fmax && !(*d.fmax > 0 && std::isfinite(*d.fmax)))
+    t.fail("fmax", "must be a frequency > 0 [Hz]");
+  if (t.has("band")) {
+    const std::vector<double> b = detail::numbers(t, "band");
+    if (b.size() != 2 || !(b[0] >= 0) || !(b[1] > b[0]) || !std::isfinite(b[1]))
+      t.fail("band", "expected [f1, f2] with 0 <= f1 < f2 [Hz]");
+    d.band = std::pair{b[0], b[1]};
+  }
+  d.spc = optionalInt(t, "spc");
+  d.mpc = optionalInt(t, "mpc");
+  d.interfaceGrid = optionalInt(t, "interface");
+  if (auto n = t.optionalString("normalize")) {
+    int grid = 0, comp = 0;
+    char tail = 0;
+    if (*n != "mass" && *n != "max" &&
+        !(std::sscanf(n->c_str(), "grid:%d,%d%c", &grid, &comp, &tail) == 2 && comp >= 1 &&
+          comp <= 6))
+      t.fail("normalize", "'" + *n + "': expected \"mass\", \"max\" or \"grid:G,C\" (C = 1..6)");
+    d.normalize = *n;
+  }
+  if (const toml::node* n = t.find("damping"); n && n->is_number())
+    d.damping = detail::asNumber(*n, t.key("damping"), t.file()); // checked with the solver keys
+  if (auto sel = t.optionalTable("select")) d.select = readSelection(*sel);
+  const bool valid =
+      !name.empty() && name[0] != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ||
+               c == '+';
+      });
+  if (!valid)
+    t.fail("name", "'" + name + "' names the cache component: letters, digits, _ - . + only");
+  r.database = scenarioFile.parent_path() / (scenarioFile.stem().string() + ".cache.h5");
+  r.component = name;
+  r.databaseAt = r.componentAt = d.deckAt;
+  if (t.has("modes")) {
+    r.modes = readModes(t);
+  } else {
+    r.modes.kind = d.select ? ModeChoice::Kind::Selected : ModeChoice::Kind::All;
+    r.modes.at = d.deckAt;
+  }
+  r.deck = std::move(d);
+  return r;
+}
+
+ComponentRef readComponentRef(TableReader& t, const std::filesystem::path& scenarioFile,
+                              const std::string& name) {
+  if (t.has("deck")) return readDeckRef(t, scenarioFile, name);
+  for (const char* k : {"nmodes", "fmax", "band", "spc", "mpc", "interface", "normalize", "select"})
+    if (t.has(k)) t.fail(k, "goes with deck (a component built from a deck), not database");
+  ComponentRef r;
+  r.section = t.path();
+  r.database = resolved(t, "database", scenarioFile);
   r.databaseAt = t.at("database");
-  const std::filesystem::path p(db);
-  r.database = p.is_absolute() ? p : scenarioFile.parent_path() / p;
   r.component = t.string("component");
   r.componentAt = t.at("component");
   r.modes = readModes(t);
@@ -116,19 +246,20 @@ StationSpec readStation(TableReader& t, const std::filesystem::path& file) {
     if (name->empty()) t.fail("name", "empty name");
     s.name = *name;
   }
-  const bool flexible = t.has("database") || t.has("component");
+  const bool flexible = t.has("database") || t.has("component") || t.has("deck");
   const bool rigid = t.has("mass") || t.has("cg") || t.has("inertia");
   if (flexible && rigid)
     t.fail(t.has("mass") ? "mass" : (t.has("cg") ? "cg" : "inertia"),
            "a station is either flexible (database, component, modes) or rigid (mass, cg, "
            "inertia), not both");
   if (flexible) {
-    s.flexible = readComponentRef(t, file);
+    s.flexible = readComponentRef(t, file, s.name);
   } else {
     if (!t.has("mass"))
-      throw ScenarioError(s.at, t.path(),
-                          "give database, component and modes (flexible station) or mass, cg "
-                          "and inertia (rigid station; mass = 0 for a massless one)");
+      throw ScenarioError(
+          s.at, t.path(),
+          "give database, component and modes, or deck (flexible station), or mass, cg "
+          "and inertia (rigid station; mass = 0 for a massless one)");
     if (t.has("modes")) t.fail("modes", "a rigid station has no modes");
     synth::RigidProperties p;
     p.mass = t.number("mass");
@@ -206,7 +337,7 @@ AppendageSpec readAppendage(TableReader& t, const std::filesystem::path& file) {
   a.at = t.at();
   a.name = t.string("name");
   if (a.name.empty()) t.fail("name", "empty name");
-  a.ref = readComponentRef(t, file);
+  a.ref = readComponentRef(t, file, a.name);
   const bool grid = t.has("attach_grid"), point = t.has("attach_point");
   if (grid && point) t.fail("attach_point", "give attach_grid or attach_point, not both");
   if (!grid && !point)
@@ -400,6 +531,8 @@ Scenario parseScenario(std::string_view text, const std::filesystem::path& file)
       if (!fresh)
         t.fail("name", "duplicate appendage name '" + a.name + "' (first at line " +
                            std::to_string(it->second) + ")");
+      if (a.ref.deck && s.station.flexible && s.station.flexible->deck && a.name == s.station.name)
+        t.fail("name", "'" + a.name + "' is the station's name: both name a cache component");
       s.appendages.push_back(std::move(a));
     }
   }
@@ -420,7 +553,9 @@ Scenario readScenario(const std::filesystem::path& file) {
 }
 
 std::vector<std::shared_ptr<const synth::ComponentModes>>
-readAppendageComponents(const Scenario& s) {
+readAppendageComponents(const Scenario& s, std::vector<CacheEntry>* cache) {
+  std::vector<CacheEntry> entries = updateComponentCache(s);
+  if (cache) *cache = std::move(entries);
   Databases dbs;
   std::vector<std::shared_ptr<const synth::ComponentModes>> out;
   for (const AppendageSpec& a : s.appendages) out.push_back(readComponent(dbs, a.ref, s));
@@ -428,6 +563,7 @@ readAppendageComponents(const Scenario& s) {
 }
 
 Structure buildStructure(const Scenario& s) {
+  std::vector<CacheEntry> cache = updateComponentCache(s);
   Databases dbs;
   synth::StationModel station;
   station.name = s.station.name;
@@ -508,7 +644,7 @@ Structure buildStructure(const Scenario& s) {
       load = assembly->stationLoad(l.grid, l.point.value_or(Eigen::Vector3d::Zero()), l.force());
     }
   }
-  return Structure{std::move(*assembly), std::move(load)};
+  return Structure{std::move(*assembly), std::move(load), std::move(cache)};
 }
 
 } // namespace flexdyn::solve

@@ -17,6 +17,7 @@
 #include "control/SimplifiedCmg.hpp"
 #include "synth/ComponentModes.hpp"
 #include "synth/LinearAssembly.hpp"
+#include "synth/ModeSelection.hpp"
 
 #include <Eigen/Dense>
 #include <array>
@@ -242,13 +243,46 @@ struct ModeChoice {
   SourcePosition at;
 };
 
+/// select = { ... } of a deck: `flexdyn select`'s criteria (synth/ModeSelection.hpp) on the
+/// MPF ranking (target, threshold) or the frequencies (fmax, modes, nmodes).
+struct DeckSelection {
+  synth::SelectionRequest request;
+  std::vector<synth::Direction> directions;  // target, threshold; empty: every participating one
+  std::optional<std::int64_t> interfaceGrid; // default: the cantilever's interface grid
+  SourcePosition at;
+};
+
+/// A component built from a deck on the way (`flexdyn modes`' options and defaults) into the
+/// scenario's cache database (solve/ComponentCache.hpp).
+struct DeckSource {
+  std::filesystem::path deck; // as resolved against the scenario's folder
+  std::optional<int> nmodes;
+  std::optional<double> fmax;
+  std::optional<std::pair<double, double>> band;
+  std::optional<int> spc, mpc, interfaceGrid;
+  std::string normalize = "mass";
+  double damping = 0; // g of every mode: the section's damping when it is one number
+  std::optional<DeckSelection> select;
+  SourcePosition deckAt;
+};
+
 /// A database component named in the scenario (paths are relative to the scenario's folder).
+/// With `deck`, database and component name its entry in the cache database.
 struct ComponentRef {
   std::string section;            // "station" or "appendage[2]": the key path in messages
   std::filesystem::path database; // as resolved against the scenario's folder
   std::string component;
   ModeChoice modes;
   SourcePosition databaseAt, componentAt;
+  std::optional<DeckSource> deck;
+};
+
+/// A deck-based component as the scenario's cache holds it (solve/ComponentCache.hpp).
+struct CacheEntry {
+  std::string section; // "station" or "appendage[2]"
+  std::filesystem::path deck, cache;
+  std::string component, key;
+  bool built = false; // false: reused
 };
 
 struct StationSpec {
@@ -315,17 +349,21 @@ Scenario parseScenario(std::string_view text, const std::filesystem::path& file)
 /// Every appendage's component from its database (units checked, each database opened once),
 /// without building the linear assembly (the spinning station takes complex modes). Throws
 /// ScenarioError as buildStructure does.
+/// Deck-based components are built or reused first (updateComponentCache); `cache`, when given,
+/// receives their entries.
 std::vector<std::shared_ptr<const synth::ComponentModes>>
-readAppendageComponents(const Scenario& scenario);
+readAppendageComponents(const Scenario& scenario, std::vector<CacheEntry>* cache = nullptr);
 
 /// The structural model of a scenario: the linear assembly and, when the scenario has a
 /// [load], its generalized force vector.
 struct Structure {
   synth::LinearAssembly assembly;
   std::optional<Eigen::VectorXd> load;
+  std::vector<CacheEntry> cache; // the deck-based components, built or reused on the way
 };
 
-/// Opens every database and builds the linear assembly. Throws ScenarioError for a missing
+/// Builds or reuses the deck-based components (updateComponentCache), opens every database and
+/// builds the linear assembly. Throws ScenarioError for a missing
 /// database or component, units that disagree, a grid that is not there, a mode choice the
 /// component cannot satisfy, or a system the assembly rejects.
 Structure buildStructure(const Scenario& scenario);

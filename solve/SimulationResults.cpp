@@ -341,6 +341,13 @@ SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
   w.attribute("/", "scenario", scenario.text);
   w.attribute("/", "scenario_file", scenario.file.string());
   w.attribute("/", "databases", joined(setup.databases, ";"));
+  if (!setup.cache.empty()) {
+    std::vector<std::string> used; // one line per entry: section;deck;cache;component;key
+    for (const CacheEntry& e : setup.cache)
+      used.push_back(e.section + ";" + e.deck.string() + ";" + e.cache.string() + ";" +
+                     e.component + ";" + e.key);
+    w.attribute("/", "cache_entries", joined(used, "\n"));
+  }
   w.attribute("/", "units_length", setup.units.length);
   w.attribute("/", "units_mass", setup.units.mass);
   w.attribute("/", "units_time", setup.units.time);

@@ -308,7 +308,7 @@ SimulationSetup buildSpinning(const Scenario& s) {
   station.inertia = st.rigid->inertia;
   station.nominalSpin = spin.omega();
 
-  const auto components = readAppendageComponents(s);
+  const auto components = readAppendageComponents(s, &out.cache);
   std::vector<SpinningAppendage> appendages;
   for (std::size_t j = 0; j < s.appendages.size(); ++j) {
     const AppendageSpec& a = s.appendages[j];
@@ -513,6 +513,7 @@ SimulationSetup buildSimulation(const Scenario& s) {
   SimulationSetup out;
   out.units = s.units;
   out.databases = databasesOf(s);
+  out.cache = std::move(structure.cache);
 
   std::vector<StationForce> forces = buildForces(s, sc, la.stationModeCount(), out.forceLabels);
 

@@ -36,6 +36,7 @@ struct SimulationSetup {
   std::vector<std::string> forceLabels; // "force1 (grid 21, station axes, triangle:10:1)"
   synth::Units units;
   std::vector<std::string> databases;
+  std::vector<CacheEntry> cache; // the deck-based components, built or reused (ComponentCache)
   /// What will run but may not be what was meant (a fixed step that does not resolve a kept
   /// mode), one line each, for stderr.
   std::vector<std::string> warnings;

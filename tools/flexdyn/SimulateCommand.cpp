@@ -7,6 +7,7 @@
 #include "Options.hpp"
 #include "OutputLock.hpp"
 
+#include "solve/ComponentCache.hpp"
 #include "solve/ResultsReader.hpp"
 #include "solve/Scenario.hpp"
 #include "solve/SimulationResults.hpp"
@@ -94,6 +95,8 @@ int runSimulate(const std::vector<std::string>& args) {
     return solve::parseScenario(*text, *file);
   }();
   solve::SimulationSetup setup = solve::buildSimulation(scenario);
+  for (const std::string& line : solve::describeCache(setup.cache, "simulate"))
+    std::fprintf(stderr, "%s\n", line.c_str());
   for (const std::string& w : setup.warnings)
     std::fprintf(stderr, "flexdyn simulate: warning: %s: %s\n", scenario.file.string().c_str(),
                  w.c_str());

@@ -4,6 +4,7 @@
 #include "AtomicOutput.hpp"
 #include "Options.hpp"
 
+#include "solve/ComponentCache.hpp"
 #include "solve/Scenario.hpp"
 
 #include <cstdio>
@@ -76,6 +77,8 @@ int runSystemModes(const std::vector<std::string>& args) {
     throw solve::ScenarioError({path, 1, 1}, "load",
                                "missing: --initial-response needs a [load] table");
   const solve::Structure structure = solve::buildStructure(scenario);
+  for (const std::string& line : solve::describeCache(structure.cache, "system-modes"))
+    std::cerr << line << '\n';
   const synth::LinearAssembly& a = structure.assembly;
 
   std::ostringstream text, csv;
