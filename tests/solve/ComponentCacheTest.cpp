@@ -163,6 +163,32 @@ TEST(ComponentCache, SimulateSaysWhatItBuiltAndRecordsTheEntries) {
   fs::remove_all(dir);
 }
 
+TEST(ComponentCache, SystemModesOfADeckStationEqualThoseOfItsDatabase) {
+  const fs::path dir = test::emptyDirectory("flexdyn-cache-station");
+  const fs::path deck = kSource / "data/decks/free_beam_40.bdf";
+  ASSERT_NO_FATAL_FAILURE(test::runFlexdynAll(
+      {"modes " + deck.string() + " --out beam.h5 --component beam --nmodes 12 -q"}, dir));
+  const std::string units = "[units]\nlength = \"ft\"\nmass = \"slug\"\ntime = \"s\"\n"
+                            "force = \"lbf\"\n\n[station]\nname = \"beam\"\nplanar = \"xy\"\n";
+  write(dir / "db.toml", units + "database = \"beam.h5\"\ncomponent = \"beam\"\nmodes = \"all\"\n");
+  write(dir / "deck.toml", units + "deck = \"" + deck.string() + "\"\nnmodes = 12\n");
+  const test::RunResult db = test::runFlexdyn("system-modes db.toml --out db.csv", dir);
+  ASSERT_EQ(db.status, 0) << db.err;
+  const test::RunResult built = test::runFlexdyn("system-modes deck.toml --out deck.csv", dir);
+  ASSERT_EQ(built.status, 0) << built.err;
+  EXPECT_NE(built.err.find("system-modes: cache: built station (component beam"), std::string::npos)
+      << built.err;
+  const auto table = [&](const std::string& csv) { // without the first line, which names the file
+    const std::string t = test::slurp(dir / csv);
+    return t.substr(t.find('\n'));
+  };
+  EXPECT_EQ(table("deck.csv"), table("db.csv"));
+  const test::RunResult reused = test::runFlexdyn("system-modes deck.toml", dir);
+  EXPECT_NE(reused.err.find("system-modes: cache: reused station"), std::string::npos)
+      << reused.err;
+  fs::remove_all(dir);
+}
+
 TEST(ComponentCache, BadInputNamesTheKey) {
   const fs::path dir = test::emptyDirectory("flexdyn-cache-bad");
   const fs::path file = dir / "bad.toml";
