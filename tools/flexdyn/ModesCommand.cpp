@@ -371,10 +371,14 @@ int runModes(const std::vector<std::string>& args) {
     std::cout << "Campbell table (" << c.campbell->spinRates.size() << " spin rates) -> "
               << csv.string() << '\n';
   }
+  if (!signals || !*signals->flag()) return 0;
   if (c.interrupted())
     std::cerr << "flexdyn modes: " << c.statusMessage << "; wrote " << out.string()
               << " (component " << c.name << ", status = interrupted)\n";
-  return signals && *signals->flag() ? signals->exitCode() : 0;
+  else // the signal came during the last stage or the write, which it does not stop
+    std::cerr << "flexdyn modes: interrupted after the last stage began: wrote " << out.string()
+              << " complete\n";
+  return signals->exitCode();
 }
 
 } // namespace flexdyn::cli
