@@ -4,17 +4,14 @@
 // slice is verified, the database is left as it was. Either way the exit status is 128 + N.
 #include "synth/ModalDatabase.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
+#include "tests/tools/SignalRun.hpp"
 
 #include <chrono>
 #include <csignal>
-#include <fcntl.h>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <string>
 #include <sys/wait.h>
-#include <thread>
-#include <unistd.h>
-#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -40,26 +37,13 @@ protected:
   /// Starts `flexdyn modes lattice.bdf --out OUT ...` (progress on stderr into OUT.err), sends
   /// `signal` once stderr holds `line`, and returns the wait status.
   static int signalWhenLogged(const std::string& out, const std::string& line, int signal) {
-    const std::string err = (dir_ / (out + ".err")).string();
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (chdir(dir_.c_str()) != 0) _exit(127);
-      const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 2);
-      execl(FLEXDYN_BINARY, FLEXDYN_BINARY, "modes", "lattice.bdf", "--out", out.c_str(),
-            "--component", "lattice", "--nmodes", "400", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    int status = 0;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (slurp(err).find(line) == std::string::npos) {
-      if (waitpid(pid, &status, WNOHANG) == pid) return status; // ended first
-      if (std::chrono::steady_clock::now() > until) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    kill(pid, signal);
-    waitpid(pid, &status, 0);
-    return status;
+    const std::string err = out + ".err";
+    const pid_t pid = flexdyn::test::spawnFlexdyn(
+        dir_, {"modes", "lattice.bdf", "--out", out, "--component", "lattice", "--nmodes", "400"},
+        err);
+    const auto logged = [&] { return slurp(dir_ / err).find(line) != std::string::npos; };
+    return flexdyn::test::signalWhen(pid, logged, signal, std::chrono::microseconds(0),
+                                     std::chrono::seconds(120));
   }
 
   static fs::path dir_;

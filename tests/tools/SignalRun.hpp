@@ -19,16 +19,13 @@
 
 namespace flexdyn::test {
 
-/// Starts `flexdyn ARGS` in `dir` (stderr into OUT.err there), waits until it streams to its
-/// temporary `.OUT.tmp-*` (it is integrating), sends `signal` after `delay` and returns the wait
-/// status (or the status of a run that ended first).
-inline int signalAfterStreaming(const std::filesystem::path& dir,
-                                const std::vector<std::string>& args, const std::string& out,
-                                int signal, std::chrono::microseconds delay) {
+/// Starts `flexdyn ARGS` in `dir`, its stderr into `errFile` there; returns its pid.
+inline pid_t spawnFlexdyn(const std::filesystem::path& dir, const std::vector<std::string>& args,
+                          const std::string& errFile) {
   const pid_t pid = fork();
   if (pid == 0) {
     if (chdir(dir.c_str()) != 0) _exit(127);
-    const int fd = open((out + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = open(errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 2);
     std::vector<char*> argv{const_cast<char*>(FLEXDYN_BINARY)};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -36,14 +33,17 @@ inline int signalAfterStreaming(const std::filesystem::path& dir,
     execv(FLEXDYN_BINARY, argv.data());
     _exit(127);
   }
-  const auto streaming = [&] {
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().filename().string().rfind("." + out + ".tmp-", 0) == 0) return true;
-    return false;
-  };
+  return pid;
+}
+
+/// Waits (up to `timeout`) until `ready()`, sends `signal` to `pid` after `delay` and returns
+/// its wait status (or the status of a run that ended first).
+template <class Ready>
+int signalWhen(pid_t pid, Ready&& ready, int signal, std::chrono::microseconds delay,
+               std::chrono::seconds timeout = std::chrono::seconds(60)) {
   int status = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < until && !streaming()) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until && !ready()) {
     if (waitpid(pid, &status, WNOHANG) == pid) return status; // ended first
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
@@ -51,6 +51,21 @@ inline int signalAfterStreaming(const std::filesystem::path& dir,
   kill(pid, signal);
   waitpid(pid, &status, 0);
   return status;
+}
+
+/// Starts `flexdyn ARGS` in `dir` (stderr into OUT.err there), waits until it streams to its
+/// temporary `.OUT.tmp-*` (it is integrating), sends `signal` after `delay` and returns the wait
+/// status (or the status of a run that ended first).
+inline int signalAfterStreaming(const std::filesystem::path& dir,
+                                const std::vector<std::string>& args, const std::string& out,
+                                int signal, std::chrono::microseconds delay) {
+  const pid_t pid = spawnFlexdyn(dir, args, out + ".err");
+  const auto streaming = [&] {
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().filename().string().rfind("." + out + ".tmp-", 0) == 0) return true;
+    return false;
+  };
+  return signalWhen(pid, streaming, signal, delay);
 }
 
 /// Every float series of `a` (not the checkpoint an interrupted run keeps, nor the ids) equals
