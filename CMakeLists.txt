@@ -116,11 +116,40 @@ if(FLEXDYN_HAVE_SLEPC)
   add_dependencies(flexdyn_mpi flexdyn_slepc_backend)
 endif()
 
+# MPI for flexdyn sweep under mpirun (mpi/comm, docs/sweep.md "MPI"): MPI only, in a module with
+# its own symbol scope as the SLEPc engine's (the programs link libmpiseq's stub MPI_Init).
+# Built whenever MPI is found, except under the sanitizers (no RTLD_DEEPBIND with ASan).
+if(NOT MPI_C_FOUND)
+  find_package(MPI QUIET COMPONENTS C)
+endif()
+file(GLOB comm_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mpi/comm/*.cpp)
+add_library(flexdyn_comm STATIC ${comm_srcs})
+target_include_directories(flexdyn_comm PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(flexdyn_comm PUBLIC ${CMAKE_DL_LIBS})
+set(FLEXDYN_HAVE_MPI_RANKS OFF)
+if(MPI_C_FOUND AND NOT FLEXDYN_SANITIZE)
+  set(FLEXDYN_HAVE_MPI_RANKS ON)
+  file(GLOB ranks_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mpi/comm/detail/module/*.cpp)
+  add_library(flexdyn_mpi_ranks MODULE ${ranks_srcs})
+  target_include_directories(flexdyn_mpi_ranks PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(flexdyn_mpi_ranks PRIVATE MPI::MPI_C)
+  set_target_properties(flexdyn_mpi_ranks PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                        ${CMAKE_BINARY_DIR}/lib)
+  target_compile_definitions(flexdyn_comm PRIVATE
+                             FLEXDYN_MPI_RANKS_MODULE="$<TARGET_FILE:flexdyn_mpi_ranks>")
+  add_dependencies(flexdyn_comm flexdyn_mpi_ranks)
+else()
+  target_compile_definitions(flexdyn_comm PRIVATE FLEXDYN_MPI_RANKS_MODULE="")
+endif()
+message(STATUS "flexdyn: MPI sweep ${FLEXDYN_HAVE_MPI_RANKS}")
+
 file(GLOB_RECURSE tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/flexdyn/*.cpp)
 add_executable(flexdyn ${tool_srcs})
-target_link_libraries(flexdyn PRIVATE ${FLEXDYN_TOP} Boost::program_options)
+target_link_libraries(flexdyn PRIVATE ${FLEXDYN_TOP} flexdyn_comm Boost::program_options)
 if(FLEXDYN_HAVE_SLEPC)
   target_link_libraries(flexdyn PRIVATE flexdyn_mpi)
+endif()
+if(FLEXDYN_HAVE_SLEPC OR FLEXDYN_HAVE_MPI_RANKS)
   # Position-independent code reaches libc's environ through the GOT: no copy in the program,
   # which Open MPI, loaded with its own symbol scope, would not see (mpi/detail/BackendLoader).
   target_compile_options(flexdyn PRIVATE -fPIC)

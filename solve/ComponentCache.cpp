@@ -1,5 +1,6 @@
 #include "solve/ComponentCache.hpp"
 
+#include "solve/ContentHash.hpp"
 #include "solve/OutputLock.hpp"
 
 #include "fem/DeckError.hpp"
@@ -20,18 +21,6 @@
 namespace flexdyn::solve {
 
 namespace {
-
-/// FNV-1a, 64 bits, over the key's text.
-std::string fnv1a64(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char b[32];
-  std::snprintf(b, sizeof b, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return b;
-}
 
 std::string exact(double v) {
   char b[32];

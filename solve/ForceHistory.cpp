@@ -216,6 +216,32 @@ ForceHistory ForceHistory::parse(std::string_view spec, const std::filesystem::p
   return h;
 }
 
+std::string ForceHistory::withAbsolutePaths(std::string_view spec,
+                                            const std::filesystem::path& baseDir) {
+  std::string out;
+  for (std::string_view term : splitTerms(spec)) {
+    if (!out.empty()) out += '+';
+    const std::string_view t = trim(term);
+    const size_t colon = t.find(':');
+    if (colon == std::string_view::npos || trim(t.substr(0, colon)) != "csv") {
+      out += term;
+      continue;
+    }
+    // csv:PATH[@T0]: the start time, when what follows the last '@' is a number, stays.
+    std::string_view path = t.substr(colon + 1), start;
+    double t0 = 0;
+    if (const size_t at = path.rfind('@');
+        at != std::string_view::npos && toDouble(path.substr(at + 1), t0)) {
+      start = path.substr(at);
+      path = path.substr(0, at);
+    }
+    const std::filesystem::path p(std::string(trim(path)));
+    out += "csv:" + (p.is_relative() && !p.empty() ? (baseDir / p).string() : p.string()) +
+           std::string(start);
+  }
+  return out;
+}
+
 TabulatedForce ForceHistory::readCsv(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw ForceHistoryError(path.string() + ": cannot open the force table");

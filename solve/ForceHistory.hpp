@@ -80,6 +80,9 @@ public:
 
   /// Reads a two-column CSV table (see the grammar). Throws ForceHistoryError "file:line: ...".
   static TabulatedForce readCsv(const std::filesystem::path& path);
+  /// `spec` with every relative csv: path made absolute against baseDir (the same history read
+  /// from another folder); the other terms as they were. Parses nothing else.
+  static std::string withAbsolutePaths(std::string_view spec, const std::filesystem::path& baseDir);
 
   ForceHistory& operator+=(const ForceHistory& other);
   friend ForceHistory operator+(ForceHistory a, const ForceHistory& b) { return a += b; }

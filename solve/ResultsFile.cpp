@@ -141,6 +141,28 @@ void ResultsWriter::dataset(const std::string& path, const std::vector<std::int6
                    units);
 }
 
+void ResultsWriter::dataset(const std::string& path, const std::vector<std::string>& data) {
+  const auto [parentPath, name] = splitPath(path);
+  const h5::Object& parent = impl_->group(parentPath);
+  const h5::Where at{impl_->label, path};
+  const h5::Handle type(h5::check(H5Tcopy(H5T_C_S1), at, "cannot copy the string type"),
+                        H5Tclose);
+  h5::check(H5Tset_size(type.get(), H5T_VARIABLE), at, "cannot size the string type");
+  h5::check(H5Tset_cset(type.get(), H5T_CSET_UTF8), at, "cannot set the string cset");
+  const hsize_t n = data.size();
+  const h5::Handle space(h5::check(H5Screate_simple(1, &n, nullptr), at, "cannot make the space"),
+                         H5Sclose);
+  const h5::Handle set(h5::check(H5Dcreate2(parent.id(), name.c_str(), type.get(), space.get(),
+                                            H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                 at, "cannot create the dataset"),
+                       H5Dclose);
+  std::vector<const char*> text;
+  for (const std::string& s : data) text.push_back(s.c_str());
+  if (n > 0)
+    h5::check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()), at,
+              "cannot write the dataset");
+}
+
 std::size_t ResultsWriter::growingDataset(const std::string& path, std::size_t columns,
                                           std::size_t chunkRows, const std::string& units) {
   return growingDataset(

@@ -54,6 +54,8 @@ public:
                const std::vector<std::uint64_t>& dims, const std::string& units = "");
   void dataset(const std::string& path, const std::vector<std::int64_t>& data,
                const std::vector<std::uint64_t>& dims, const std::string& units = "");
+  /// A one-dimensional dataset of variable-length UTF-8 strings.
+  void dataset(const std::string& path, const std::vector<std::string>& data);
   /// A float64 dataset of `columns` columns (0: one-dimensional) and no rows yet, extended by
   /// appendRows, in chunks of `chunkRows` rows. Returns its handle for appendRows.
   std::size_t growingDataset(const std::string& path, std::size_t columns, std::size_t chunkRows,

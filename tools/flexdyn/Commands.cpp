@@ -8,6 +8,7 @@ int runPlot(const std::vector<std::string>& args);
 int runPeaks(const std::vector<std::string>& args);
 int runReport(const std::vector<std::string>& args);
 int runSimulate(const std::vector<std::string>& args);
+int runSweep(const std::vector<std::string>& args);
 int runSystemModes(const std::vector<std::string>& args);
 int runTransient(const std::vector<std::string>& args);
 int runSelect(const std::vector<std::string>& args);
@@ -29,6 +30,8 @@ const std::vector<Command>& commands() {
        runSimulate},
       {"system-modes", "frequencies or time-zero response of the assembled linear system",
        runSystemModes},
+      {"sweep", "a scenario over lists, grids and Monte Carlo draws of its keys: a loads table",
+       runSweep},
       {"mesh", "write a generated model (beam, lattice, t-beam, station) as decks", runMesh},
       {"plot", "PNG/SVG time histories of a results file through gnuplot", runPlot},
       {"peaks", "peak |value|, sign and time of each time history of a results file", runPeaks},

@@ -1,0 +1,45 @@
+#pragma once
+// A sweep's output folder DIR (docs/sweep.md "Outputs", "Interruption and resume"):
+// DIR/manifest.txt names the sweep (its file and the hashes of its text and of the base
+// scenario's), and each case's folder DIR/cases/NNNN holds its scenario.toml and, once it has
+// run to an end, outcome.txt (its status, ok or failed, and message). --resume skips exactly
+// the cases whose outcome is there and whose scenario.toml is the one the sweep gives them now.
+
+#include "solve/SweepDefinition.hpp"
+#include "solve/SweepTableWriter.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace flexdyn::cli {
+
+class SweepFolder {
+public:
+  explicit SweepFolder(std::filesystem::path dir) : dir_(std::move(dir)) {}
+
+  const std::filesystem::path& path() const { return dir_; }
+  /// DIR/cases/NNNN (4 digits or more).
+  std::filesystem::path caseFolder(std::size_t index) const;
+
+  /// Makes DIR and its manifest for a new sweep, or with `resume` checks that an existing
+  /// manifest is this sweep's (a new one is made when there is none). std::runtime_error when
+  /// DIR holds another sweep, or this one without `resume`.
+  void claim(const solve::SweepDefinition& d, std::size_t cases, bool resume) const;
+
+  struct Outcome {
+    solve::CaseStatus status = solve::CaseStatus::Failed;
+    std::string message;
+  };
+  /// The case's outcome, when it ran to an end with `scenarioText` as its scenario.
+  std::optional<Outcome> outcome(std::size_t index, const std::string& scenarioText) const;
+  /// Records the case's end (atomically).
+  void record(std::size_t index, const Outcome& o) const;
+  /// Writes the case's scenario (atomically) and forgets any outcome it had.
+  void writeScenario(std::size_t index, const std::string& text) const;
+
+private:
+  std::filesystem::path dir_;
+};
+
+} // namespace flexdyn::cli
