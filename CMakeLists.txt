@@ -124,6 +124,7 @@ if(NOT MPI_C_FOUND)
 endif()
 file(GLOB comm_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mpi/comm/*.cpp)
 add_library(flexdyn_comm STATIC ${comm_srcs})
+set_target_properties(flexdyn_comm PROPERTIES POSITION_INDEPENDENT_CODE ON) # environ: as below
 target_include_directories(flexdyn_comm PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(flexdyn_comm PUBLIC ${CMAKE_DL_LIBS})
 set(FLEXDYN_HAVE_MPI_RANKS OFF)
@@ -133,6 +134,8 @@ if(MPI_C_FOUND AND NOT FLEXDYN_SANITIZE)
   add_library(flexdyn_mpi_ranks MODULE ${ranks_srcs})
   target_include_directories(flexdyn_mpi_ranks PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(flexdyn_mpi_ranks PRIVATE MPI::MPI_C)
+  # The C API only: mpi.h would otherwise bring in MPI's C++ bindings, which MPI_C lacks.
+  target_compile_definitions(flexdyn_mpi_ranks PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   set_target_properties(flexdyn_mpi_ranks PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                         ${CMAKE_BINARY_DIR}/lib)
   target_compile_definitions(flexdyn_comm PRIVATE

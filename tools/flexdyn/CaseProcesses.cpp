@@ -24,7 +24,12 @@ struct Running {
 
 /// Starts the case's simulate; its pid.
 pid_t start(const CaseJob& job) {
-  const std::string folder = job.folder.string(), log = (job.folder / "log.txt").string();
+  const std::string dir = job.dir.string(), f = job.folder.string();
+  const std::string scenario = f + "/scenario.toml", results = f + "/results.h5",
+                    listing = f + "/listing.txt", log = f + "/log.txt";
+  const char* argv[] = {"flexdyn",       "simulate",  scenario.c_str(), "--out",
+                        results.c_str(), "--listing", listing.c_str(),  "-q",
+                        nullptr};
   const pid_t pid = fork();
   if (pid < 0)
     throw std::runtime_error(std::string("cannot start a case: fork: ") + std::strerror(errno));
@@ -36,16 +41,13 @@ pid_t start(const CaseJob& job) {
   dfl.sa_handler = SIG_DFL;
   sigaction(SIGINT, &dfl, nullptr);
   sigaction(SIGTERM, &dfl, nullptr);
-  if (chdir(folder.c_str()) != 0) _exit(126);
-  const int fd = open("log.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (chdir(dir.c_str()) != 0) _exit(126);
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) _exit(126);
   dup2(fd, 1);
   dup2(fd, 2);
   const int null = open("/dev/null", O_RDONLY);
   if (null >= 0) dup2(null, 0);
-  const char* argv[] = {"flexdyn",     "simulate",   "scenario.toml",
-                        "--out",       "results.h5", "--listing",
-                        "listing.txt", "-q",         nullptr};
   execv("/proc/self/exe", const_cast<char* const*>(argv));
   _exit(127);
 }
@@ -75,8 +77,8 @@ CaseExit ended(const Running& r, int status) {
     e.message = "killed by signal " + std::to_string(s) + " (" + strsignal(s) + ")";
   } else {
     const int code = WEXITSTATUS(status);
-    e.message =
-        code == 127 ? "cannot run /proc/self/exe simulate" : errorLine(r.job.folder / "log.txt");
+    e.message = code == 127 ? "cannot run /proc/self/exe simulate"
+                            : errorLine(r.job.dir / r.job.folder / "log.txt");
     if (e.message.empty())
       e.message = "flexdyn simulate exited with status " + std::to_string(code);
   }

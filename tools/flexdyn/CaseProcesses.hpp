@@ -1,7 +1,8 @@
 #pragma once
 // The cases of a sweep run as child processes of this program (docs/sweep.md "Parallel"): each
-// is `flexdyn simulate scenario.toml --out results.h5 --listing listing.txt -q` in its folder
-// (/proc/self/exe: the same executable), its stdout and stderr into log.txt there, at most
+// is `flexdyn simulate F/scenario.toml --out F/results.h5 --listing F/listing.txt -q` from the
+// sweep's DIR, F its folder there (so that messages name cases/NNNN/scenario.toml), by
+// /proc/self/exe (the same executable), its stdout and stderr into F/log.txt, at most
 // `jobs` at once. A case's crash, even by a signal, ends only its process: it is that case's
 // failure. Each child is in a process group of its own (a terminal's Ctrl-C reaches the sweep,
 // which passes one signal on) and gets SIGTERM if the sweep dies.
@@ -19,7 +20,8 @@ namespace flexdyn::cli {
 
 struct CaseJob {
   std::size_t index = 0;        // 1-based
-  std::filesystem::path folder; // holds scenario.toml
+  std::filesystem::path dir;    // the sweep's DIR: the process's working directory
+  std::filesystem::path folder; // relative to dir ("cases/0007"): holds scenario.toml
 };
 
 /// How a case's process ended: Ok (exit 0: results.h5 is complete), Failed (with simulate's

@@ -67,10 +67,15 @@ private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-solve::CaseRow failedRow(std::size_t index, std::string message) {
+/// A failed case's row; its message names files in DIR relative to it (cases/0007/...), so
+/// that tables of one sweep in two folders are the same bytes.
+solve::CaseRow failedRow(std::size_t index, std::string message, const fs::path& dir) {
   solve::CaseRow row;
   row.index = index;
   row.status = solve::CaseStatus::Failed;
+  const std::string prefix = dir.string() + "/";
+  for (std::size_t at = message.find(prefix); at != std::string::npos; at = message.find(prefix))
+    message.erase(at, prefix.size());
   row.message = std::move(message);
   return row;
 }
@@ -98,13 +103,13 @@ std::map<std::size_t, solve::CaseRow> prepare(const solve::SweepDefinition& d,
     try {
       toRun.push_back({k, folder.caseFolder(k), texts[i], solve::parseScenario(texts[i], file)});
     } catch (const solve::ScenarioError& e) {
-      settled[k] = failedRow(k, e.what());
+      settled[k] = failedRow(k, e.what(), folder.path());
     }
   }
   if (resume) progress.line(std::to_string(reused) + " cases done before, kept");
   prepareCaseCaches(
       toRun, folder.path() / "cache",
-      [&](std::size_t k, const std::string& why) { settled[k] = failedRow(k, why); },
+      [&](std::size_t k, const std::string& why) { settled[k] = failedRow(k, why, folder.path()); },
       [&](const std::string& line) { progress.line(line.substr(line.find(": ") + 2)); });
   for (auto& [k, row] : settled) folder.record(k, {row.status, row.message});
   return settled;
@@ -113,13 +118,13 @@ std::map<std::size_t, solve::CaseRow> prepare(const solve::SweepDefinition& d,
 /// The row of a case that ran to an end (or was recorded so): its peaks from its results.
 solve::CaseRow finishedRow(const solve::SweepDefinition& d, const SweepFolder& folder,
                            std::size_t index, solve::CaseStatus status, std::string message) {
-  solve::CaseRow row = failedRow(index, std::move(message));
+  solve::CaseRow row = failedRow(index, std::move(message), folder.path());
   row.status = status;
   if (status != solve::CaseStatus::Ok) return row;
   try {
     readCaseRow(folder.caseFolder(index) / "results.h5", d.appendages, d.peaks, row);
   } catch (const std::exception& e) {
-    return failedRow(index, e.what());
+    return failedRow(index, e.what(), folder.path());
   }
   return row;
 }
@@ -210,7 +215,7 @@ int runSweep(const std::vector<std::string>& args) {
     } else if (auto o = folder.outcome(k, texts[i])) {
       rows.push_back(finishedRow(d, folder, k, o->status, o->message));
     } else {
-      toRun.push_back({k, folder.caseFolder(k)});
+      toRun.push_back({k, folder.path(), folder.caseFolder(k).lexically_relative(folder.path())});
     }
   }
   progress.toRun(toRun.size());
