@@ -93,7 +93,7 @@ int renderFigures(const std::vector<NamedPlot>& figures, const std::string& outD
   size_t written = 0;
   for (const NamedPlot& f : figures)
     for (const auto& [fmt, ext] : formats) {
-      writeAtomically(out / (f.stem + ext), [&](const fs::path& tmp) {
+      writeAtomically(out / (f.stem + ext), [&, fmt = fmt](const fs::path& tmp) {
         renderPlot(f.plot, fmt, tmp, gnuplot, work.path(), f.stem);
       });
       ++written;
