@@ -7,6 +7,7 @@ int runMesh(const std::vector<std::string>& args);
 int runPlot(const std::vector<std::string>& args);
 int runPeaks(const std::vector<std::string>& args);
 int runReport(const std::vector<std::string>& args);
+int runRun(const std::vector<std::string>& args);
 int runSimulate(const std::vector<std::string>& args);
 int runSweep(const std::vector<std::string>& args);
 int runSystemModes(const std::vector<std::string>& args);
@@ -36,6 +37,8 @@ const std::vector<Command>& commands() {
       {"plot", "PNG/SVG time histories of a results file through gnuplot", runPlot},
       {"peaks", "peak |value|, sign and time of each time history of a results file", runPeaks},
       {"report", "one self-contained HTML loads report of a simulate results file", runReport},
+      {"run", "the whole job of a scenario: modes from decks, simulation, plots and report",
+       runRun},
   };
   return list;
 }
