@@ -47,11 +47,16 @@ target_link_libraries(suitesparse_arpack INTERFACE ${CHOLMOD_LIBRARY} ${UMFPACK_
                       ${MUMPS_COMMON_SEQ_LIBRARY} ${MUMPS_PORD_SEQ_LIBRARY}
                       ${MUMPS_MPISEQ_LIBRARY} ${OPENBLAS_LIBRARY})
 
+# The standard and Eigen headers most sources include, precompiled once per target: about a
+# second less for each source at -O3 (docs/performance.md "Build time").
+set(flexdyn_pch <algorithm> <cmath> <map> <optional> <sstream> <stdexcept> <string> <vector>
+                <Eigen/Dense> <Eigen/Sparse>)
 # One library per folder, sources globbed so that adding a file needs no edit here.
 function(flexdyn_library name folder)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
   if(srcs)
     add_library(${name} STATIC ${srcs})
+    target_precompile_headers(${name} PRIVATE ${flexdyn_pch})
     set(scope PUBLIC)
   else()  # a folder with headers only (or none yet)
     add_library(${name} INTERFACE)
@@ -148,6 +153,7 @@ message(STATUS "flexdyn: MPI sweep ${FLEXDYN_HAVE_MPI_RANKS}")
 
 file(GLOB_RECURSE tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/flexdyn/*.cpp)
 add_executable(flexdyn ${tool_srcs})
+target_precompile_headers(flexdyn PRIVATE ${flexdyn_pch})
 target_link_libraries(flexdyn PRIVATE ${FLEXDYN_TOP} flexdyn_comm Boost::program_options)
 if(FLEXDYN_HAVE_SLEPC)
   target_link_libraries(flexdyn PRIVATE flexdyn_mpi)
@@ -161,27 +167,41 @@ target_compile_definitions(flexdyn PRIVATE FLEXDYN_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 include(GoogleTest)
-# One test executable per test file (tests/<module>/<Name>Test.cpp -> test_<module>_<Name>Test),
-# so that a module's tests build and fail independently.
-set(test_modules fem eigen synth control solve tools)
-if(FLEXDYN_HAVE_SLEPC)
-  list(APPEND test_modules mpi)
-  set(test_libs_mpi flexdyn_mpi)
-endif()
-foreach(module ${test_modules})
+# One test program per module (tests/<module>/*Test.cpp -> test_<module>): fewer links and one
+# shared precompiled header (docs/performance.md "Build time"). mpi keeps one program per file
+# (tests/mpi/<Name>Test.cpp -> test_mpi_<Name>Test): SlepcEngineTest sets up MPI for its process.
+add_library(test_common INTERFACE)
+target_link_libraries(test_common INTERFACE ${FLEXDYN_TOP} GTest::gtest_main)
+target_compile_definitions(test_common INTERFACE
+  FLEXDYN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FLEXDYN_BINARY="$<TARGET_FILE:flexdyn>")
+# Compiled as the tests are: the allocation counter (tests/solve/AllocationCounter.hpp), linked
+# where tests assert no allocation, and the precompiled header of the test programs.
+add_library(test_support OBJECT tests/solve/AllocationCounter.cpp)
+target_link_libraries(test_support PRIVATE test_common)
+target_precompile_headers(test_support PRIVATE ${flexdyn_pch} <filesystem> <fstream>
+                          <gtest/gtest.h>)
+set(test_libs_control test_support)
+set(test_libs_solve test_support)
+function(flexdyn_test target module)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE test_common ${test_libs_${module}})
+  add_dependencies(${target} flexdyn)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+foreach(module fem eigen synth control solve tools)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*Test.cpp)
+  flexdyn_test(test_${module} ${module} ${test_srcs})
+  target_precompile_headers(test_${module} REUSE_FROM test_support)
+endforeach()
+if(FLEXDYN_HAVE_SLEPC)
+  set(test_libs_mpi flexdyn_mpi)
+  file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/mpi/*Test.cpp)
   foreach(src ${test_srcs})
     get_filename_component(stem ${src} NAME_WE)
-    set(target test_${module}_${stem})
-    add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE ${FLEXDYN_TOP} ${test_libs_${module}} GTest::gtest_main)
-    target_compile_definitions(${target} PRIVATE
-      FLEXDYN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      FLEXDYN_BINARY="$<TARGET_FILE:flexdyn>")
-    add_dependencies(${target} flexdyn)
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+    flexdyn_test(test_mpi_${stem} mpi ${src})
   endforeach()
-endforeach()
+endif()
 if(TARGET test_mpi_SlepcEngineTest)
   # The same tests on two ranks: the SLEPc engine distributed, the default engine on each rank.
   set(mpirun_flags)

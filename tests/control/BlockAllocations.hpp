@@ -1,7 +1,6 @@
 #pragma once
 // The allocations of one evaluation of a control block (tests): ControlBlock's derivatives,
-// outputs and switching functions must allocate nothing. Include after (or instead of) the
-// one include of tests/solve/AllocationCounter.hpp in the test's source file.
+// outputs and switching functions must allocate nothing.
 
 #include "control/ControlBlock.hpp"
 #include "tests/solve/AllocationCounter.hpp"
