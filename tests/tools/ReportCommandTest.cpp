@@ -3,6 +3,7 @@
 // methods' differences right, the listing at chosen times, banners for interrupted and failed
 // runs, one-line errors with nothing written; the page rendered by headless Chromium, every
 // image loaded; plot --layout panels; a hinged, driven run's listing equal to simulate's.
+#include "tests/tools/ReportPage.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
@@ -43,25 +44,6 @@ void setRootAttribute(const fs::path& file, const std::string& name, const std::
   H5Fclose(f);
 }
 
-/// The data-value attributes of each row of the table with id `id`, "" for a text cell.
-std::vector<std::vector<std::string>> tableValues(const std::string& html, const std::string& id) {
-  const auto begin = html.find("<table id=\"" + id + "\">");
-  EXPECT_NE(begin, std::string::npos) << id;
-  if (begin == std::string::npos) return {};
-  const std::string table = html.substr(begin, html.find("</table>", begin) - begin);
-  std::vector<std::vector<std::string>> rows;
-  const std::regex row("<tr>(.*?)</tr>"), cell("<td( class=\"num\" data-value=\"([^\"]*)\")?>");
-  for (std::sregex_iterator r(table.begin(), table.end(), row), end; r != end; ++r) {
-    const std::string text = (*r)[1];
-    if (text.find("<td") == std::string::npos) continue; // the header
-    std::vector<std::string> values;
-    for (std::sregex_iterator c(text.begin(), text.end(), cell); c != end; ++c)
-      values.push_back((*c)[2]);
-    rows.push_back(values);
-  }
-  return rows;
-}
-
 /// flexdyn peaks' CSV: (path, column) -> {peak, signed, time}.
 std::map<std::pair<std::string, std::string>, std::vector<double>> peaksCsv(const fs::path& p) {
   std::map<std::pair<std::string, std::string>, std::vector<double>> out;
@@ -76,12 +58,6 @@ std::map<std::pair<std::string, std::string>, std::vector<double>> peaksCsv(cons
     out[{f[0], f[1]}] = {std::stod(f[2]), std::stod(f[3]), std::stod(f[4])};
   }
   return out;
-}
-
-std::string chromium() {
-  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
-    if (fs::exists(p)) return p;
-  return "";
 }
 
 class ReportCommand : public ::testing::Test {
@@ -135,7 +111,7 @@ TEST_F(ReportCommand, PageIsSelfContained) {
 
 TEST_F(ReportCommand, PeakTableEqualsFlexdynPeaks) {
   const auto csv = peaksCsv(dir_ / "peaks.csv");
-  const auto rows = tableValues(html_, "peaks-beam");
+  const auto rows = flexdyn::test::tableValues(html_, "peaks-beam");
   ASSERT_EQ(rows.size(), 6u);
   const flexdyn::solve::ResultsReader r(dir_ / "t3.h5");
   for (size_t k = 0; k < 6; ++k) {
@@ -238,44 +214,8 @@ TEST_F(ReportCommand, ErrorsAreOneLineAndWriteNothing) {
 }
 
 TEST_F(ReportCommand, HeadlessChromiumRendersEveryImage) {
-  const std::string browser = chromium();
-  if (browser.empty())
-    FAIL() << "chromium is not installed (the Debian package chromium; tools/setup-deps "
-              "installs it): the report's page cannot be rendered";
-  // A copy of the page that records, once loaded, how many images decoded with a width.
-  std::string probe = html_;
-  const std::string script =
-      "<script>window.addEventListener('load',function(){var ok=0,all=document.images;"
-      "for(var i=0;i<all.length;++i){var w=all[i].complete?all[i].naturalWidth:0;"
-      "all[i].setAttribute('data-width',w);if(w>0)++ok;}"
-      "document.title='images '+ok+' of '+all.length;});</script>";
-  probe.insert(probe.rfind("</body>"), script);
-  std::ofstream(dir_ / "probe.html") << probe;
-  const std::string common = "timeout 25 " + browser +
-                             " --headless --disable-gpu --no-sandbox --no-first-run "
-                             "--disable-extensions --user-data-dir=" +
-                             (dir_ / "chromium").string() + " --virtual-time-budget=5000 ";
-  const Result shot =
-      runCommand(common + "--screenshot=" + (dir_ / "report.png").string() +
-                     " --window-size=1280,2000 file://" + (dir_ / "t3.html").string(),
-                 dir_);
-  ASSERT_EQ(shot.status, 0) << shot.err;
-  const std::string png = slurp(dir_ / "report.png");
-  ASSERT_GT(png.size(), 8u);
-  EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
-  EXPECT_GT(png.size(), 50000u); // text, tables and plots, not a blank page
-  const Result dom =
-      runCommand(common + "--dump-dom file://" + (dir_ / "probe.html").string(), dir_);
-  ASSERT_EQ(dom.status, 0) << dom.err;
-  EXPECT_NE(dom.out.find("<title>images 2 of 2</title>"), std::string::npos)
-      << dom.out.substr(0, 400);
-  const std::regex width("data-width=\"(\\d+)\"");
-  size_t images = 0;
-  for (std::sregex_iterator m(dom.out.begin(), dom.out.end(), width), end; m != end; ++m) {
-    ++images;
-    EXPECT_GT(std::stoi((*m)[1]), 600) << "an image did not load";
-  }
-  EXPECT_EQ(images, 2u);
+  // The interface's six-panel figure and the attitude's.
+  flexdyn::test::expectRenderedWithImages(dir_, dir_ / "t3.html", 2);
 }
 
 TEST_F(ReportCommand, PlotPanelsLayoutOneFigurePerInterface) {

@@ -108,7 +108,10 @@ void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
                       " columnsfirst title "
                 : std::string("set title "))
       << quoted(plot.title) << "\nset grid\nset autoscale xfix\n"
-      << (columns > 1 ? "set key inside right top opaque box\n" : "set key outside right top\n")
+      << (plot.points ? "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n" : "")
+      << (plot.points   ? "set key below\n" // not over the markers
+          : columns > 1 ? "set key inside right top opaque box\n"
+                        : "set key outside right top\n")
       << (n > 1 && columns == 1 ? "set lmargin at screen 0.1\nset rmargin at screen 0.78\n" : "");
     size_t column = 2;
     for (size_t k = 0; k < n; ++k) {
@@ -118,7 +121,8 @@ void renderPlot(const Plot& plot, PlotFormat format, const fs::path& output,
         << quoted(panels[k].ylabel) << "\nplot ";
       for (size_t c = 0; c < panels[k].curves.size(); ++c, ++column)
         g << (c ? ", " : "") << quoted(data.string()) << " using 1:" << column
-          << " with lines lw 1.5 title " << quoted(panels[k].curves[c].title);
+          << (plot.points ? " with points pt 7 ps 1.3" : " with lines lw 1.5") << " title "
+          << quoted(panels[k].curves[c].title);
       g << "\n";
     }
     if (n > 1) g << "unset multiplot\n";

@@ -36,6 +36,7 @@ struct Plot {
   std::vector<PlotCurve> curves;
   std::vector<PlotPanel> panels;
   size_t columns = 1;
+  bool points = false; // a marker at each sample and no lines (values of separate runs)
 };
 
 enum class PlotFormat { Png, Svg };

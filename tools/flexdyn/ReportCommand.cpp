@@ -1,18 +1,22 @@
 // flexdyn report RESULTS.h5 [--out REPORT.html] [--listing-times T1,T2,..]: one self-contained
 // HTML page of a `flexdyn simulate` results file: the model, the peak interface loads by both
 // methods and their difference, a six-panel figure per interface, the attitude and hinge
-// histories and the Figure 6 summary listing at chosen times.
+// histories and the Figure 6 summary listing at chosen times. Of a sweep table (flexdyn sweep's
+// sweep.h5): its cases, the envelope and the peaks against each parameter (SweepReport.hpp).
 #include "AtomicOutput.hpp"
 #include "Gnuplot.hpp"
 #include "HtmlPage.hpp"
 #include "Options.hpp"
 #include "PeakFinder.hpp"
 #include "PlotBuilder.hpp"
+#include "ReportFigures.hpp"
 #include "ReportListing.hpp"
 #include "ReportModel.hpp"
+#include "SweepReport.hpp"
 
 #include "solve/ResultsReader.hpp"
 #include "solve/Scenario.hpp"
+#include "solve/SweepTableReader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +33,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kUsage =
-    "flexdyn report RESULTS.h5 [--out REPORT.html] [--listing-times T1,T2,..]\n\n"
+    "flexdyn report RESULTS.h5 [--out REPORT.html] [--listing-times T1,T2,..]\n"
+    "       flexdyn report SWEEP_DIR/sweep.h5 [--out REPORT.html]\n\n"
     "One self-contained HTML page (CSS inline, plots as embedded PNG) of a `flexdyn simulate`\n"
     "results file: the scenario and its components with the modes kept (frequencies and\n"
     "participation from the modal databases when they are there), the peak interface loads of\n"
@@ -38,7 +43,9 @@ constexpr const char* kUsage =
     "and section cut (both methods), the attitude and hinge histories, and the Figure 6 summary\n"
     "listing at the outputs nearest T1, T2, .. (default: the start, each appendage's force and\n"
     "moment peaks and the end; it sets the scenario up again, so its databases must be there).\n"
-    "Needs gnuplot.";
+    "Of a flexdyn sweep table: the cases (inputs, status, errors), the envelope of the peak\n"
+    "interface loads by both methods with the case of each, and each peak against each varied\n"
+    "parameter. Needs gnuplot.";
 
 HtmlCell text(const std::string& s) {
   return {s, ""};
@@ -163,20 +170,14 @@ std::vector<std::size_t> defaultListing(const solve::ResultsReader& r,
   return rows;
 }
 
-std::string readBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void addFigures(HtmlPage& page, const std::vector<NamedPlot>& figures, const fs::path& gnuplot,
-                const WorkDirectory& work) {
-  for (const NamedPlot& f : figures) {
-    const fs::path png = work.path() / (f.stem + ".png");
-    renderPlot(f.plot, PlotFormat::Png, png, gnuplot, work.path(), f.stem);
-    page.png(readBytes(png), f.plot.title);
-  }
+/// The page, written atomically, said on stderr.
+void writePage(const fs::path& out, const std::string& html) {
+  writeAtomically(out, [&](const fs::path& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f << html;
+    if (!f.flush()) throw std::runtime_error(out.string() + ": cannot write");
+  });
+  std::cerr << "flexdyn report: wrote " << out.string() << " (" << html.size() / 1024 << " KiB)\n";
 }
 
 } // namespace
@@ -184,7 +185,7 @@ void addFigures(HtmlPage& page, const std::vector<NamedPlot>& figures, const fs:
 int runReport(const std::vector<std::string>& args) {
   po::options_description desc("options");
   desc.add_options()("results", po::value<std::string>()->required(),
-                     "results file of flexdyn simulate (HDF5)")(
+                     "results file of flexdyn simulate, or sweep table of flexdyn sweep (HDF5)")(
       "out", po::value<std::string>(), "the HTML page to write (default: RESULTS with .html)")(
       "listing-times", po::value<std::string>(),
       "comma-separated times of the summary listing's blocks (the nearest outputs)");
@@ -196,6 +197,15 @@ int runReport(const std::vector<std::string>& args) {
   if (vm.count("listing-times")) times = parseTimes(vm["listing-times"].as<std::string>());
 
   const fs::path gnuplot = findGnuplot();
+  std::string command = "flexdyn report";
+  for (const std::string& a : args) command += " " + a;
+  if (const fs::path table = vm["results"].as<std::string>(); solve::isSweepTable(table)) {
+    if (times) throw UsageError{"--listing-times: a sweep table has no listing"};
+    const fs::path out = vm.count("out") ? fs::path(vm["out"].as<std::string>())
+                                         : fs::path(table).replace_extension(".html");
+    writePage(out, sweepReport(solve::readSweepTable(table), command, gnuplot).text());
+    return 0;
+  }
   const solve::ResultsReader reader(vm["results"].as<std::string>());
   const std::string file = reader.file().string();
   const std::string kind = reader.rootAttribute("kind").value_or("");
@@ -219,8 +229,6 @@ int runReport(const std::vector<std::string>& args) {
       noScenario = std::string("its scenario does not read: ") + e.what();
     }
 
-  std::string command = "flexdyn report";
-  for (const std::string& a : args) command += " " + a;
   HtmlPage page("flexdyn report: " + reader.file().filename().string());
   page.heading(1, "Loads report: " + reader.file().filename().string());
   if (reader.status() != "complete")
@@ -251,11 +259,10 @@ int runReport(const std::vector<std::string>& args) {
     }
   if (peaks.empty()) page.paragraph("The results hold no interface loads.");
 
-  const WorkDirectory work;
   PlotBuilder loads(reader, "report");
   loads.loads(LoadLayout::Panels);
   page.heading(2, "Interface and section loads", "loads");
-  addFigures(page, loads.figures, gnuplot, work);
+  addFigures(page, loads.figures, gnuplot);
 
   page.heading(2, "Attitude and hinges", "attitude");
   PlotBuilder motion(reader, "report");
@@ -266,7 +273,7 @@ int runReport(const std::vector<std::string>& args) {
                   {"/states/" + J + "/hinge_angles", "/states/" + J + "/hinge_rates",
                    "/loads/" + J + "/hinge_torque"});
   if (motion.figures.size() < 2) page.paragraph("The results hold no hinge histories.");
-  addFigures(page, motion.figures, gnuplot, work);
+  addFigures(page, motion.figures, gnuplot);
 
   page.heading(2, "Summary listing (Figure 6)", "listing");
   if (!times) listed = defaultListing(reader, peaks);
@@ -287,13 +294,7 @@ int runReport(const std::vector<std::string>& args) {
     }
   }
 
-  const std::string html = page.text();
-  writeAtomically(out, [&](const fs::path& tmp) {
-    std::ofstream f(tmp, std::ios::binary);
-    f << html;
-    if (!f.flush()) throw std::runtime_error(out.string() + ": cannot write");
-  });
-  std::cerr << "flexdyn report: wrote " << out.string() << " (" << html.size() / 1024 << " KiB)\n";
+  writePage(out, page.text());
   return 0;
 }
 
