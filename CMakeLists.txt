@@ -219,3 +219,16 @@ if(TARGET test_mpi_SlepcEngineTest)
                        TIMEOUT 120 ENVIRONMENT
                        "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
+if(TARGET flexdyn_mpi_ranks AND MPIEXEC_EXECUTABLE)
+  # flexdyn sweep on two ranks against one process (tests/mpi/sweep_mpirun.sh): the same table,
+  # byte for byte.
+  set(sweep_mpirun_flags)
+  if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+    set(sweep_mpirun_flags --oversubscribe --allow-run-as-root)
+  endif()
+  add_test(NAME Sweep.mpirun2
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/mpi/sweep_mpirun.sh $<TARGET_FILE:flexdyn>
+                   ${MPIEXEC_EXECUTABLE} ${sweep_mpirun_flags})
+  set_tests_properties(Sweep.mpirun2 PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
+                       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()

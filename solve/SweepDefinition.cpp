@@ -340,6 +340,7 @@ void readDistribution(TableReader& t, SweepParameter& p) {
 ParameterTarget readTarget(TableReader& t, const Base& base) {
   ParameterTarget g;
   g.key = t.string("key");
+  g.sweepKey = t.key("key");
   g.at = t.at("key");
   if (auto s = t.optionalNumber("scale")) g.scale = *s;
   if (auto o = t.optionalNumber("offset")) g.offset = *o;
@@ -376,7 +377,7 @@ void checkValues(const SweepParameter& p, const ParameterTarget& g, const Source
       throw ScenarioError(at, key,
                           "'" + g.key +
                               "' is an integer in the base scenario; the parameter gives it " +
-                              std::to_string(g.scale * v + g.offset));
+                              shortestText(g.scale * v + g.offset));
 }
 
 SweepParameter readParameter(TableReader& t, const Base& base, const synth::Units& units) {
@@ -387,6 +388,8 @@ SweepParameter readParameter(TableReader& t, const Base& base, const synth::Unit
   else
     readList(t, p);
   p.zip = t.optionalString("zip").value_or("");
+  p.zipAt = t.at("zip");
+  p.section = t.path();
   p.targets.push_back(readTarget(t, base));
   const ParameterTarget& key = p.targets.front();
   if (key.ratio) t.fail("ratio", "ratio = true is for also = [...] keys");
@@ -411,6 +414,17 @@ SweepParameter readParameter(TableReader& t, const Base& base, const synth::Unit
   return p;
 }
 
+/// "a number", "an array", ...: a value's kind in messages.
+std::string kindOf(const toml::node& n) {
+  if (n.is_integer()) return "an integer";
+  if (n.is_floating_point()) return "a number";
+  if (n.is_string()) return "a string";
+  if (n.is_boolean()) return "a boolean";
+  if (n.is_array()) return "an array";
+  if (n.is_table()) return "a table";
+  return "a date or time";
+}
+
 /// A TOML value as text.
 std::string tomlText(const toml::node& n) {
   std::ostringstream o;
@@ -431,9 +445,8 @@ std::vector<FixedValue> readFixed(TableReader& top, const Base& base) {
     const std::string key = "fixed.\"" + f.key + "\"";
     const toml::node& b = base.find(f.key, f.at, key);
     if (b.type() != v.type() && !(b.is_floating_point() && v.is_integer()))
-      throw ScenarioError(f.at, key,
-                          "'" + f.key + "' is " + tomlText(b) +
-                              " in the base scenario: give a value of that type");
+      throw ScenarioError(
+          f.at, key, "'" + f.key + "' is " + kindOf(b) + " in the base scenario, not " + kindOf(v));
     f.base = base.range(b);
     f.text =
         v.is_string() ? tomlString(base.absolute(v.as_string()->get(), f.base.role)) : tomlText(v);
@@ -446,20 +459,22 @@ std::vector<FixedValue> readFixed(TableReader& top, const Base& base) {
 void checkOverlaps(const SweepDefinition& d) {
   struct Edit {
     std::size_t begin, end;
-    std::string key;
+    std::string key, sweepKey;
     SourcePosition at;
   };
   std::vector<Edit> edits;
   for (const SweepParameter& p : d.parameters)
     for (const ParameterTarget& g : p.targets)
-      for (const BaseValue& b : g.base) edits.push_back({b.begin, b.end, g.key, g.at});
-  for (const FixedValue& f : d.fixed) edits.push_back({f.base.begin, f.base.end, f.key, f.at});
+      for (const BaseValue& b : g.base) edits.push_back({b.begin, b.end, g.key, g.sweepKey, g.at});
+  for (const FixedValue& f : d.fixed)
+    edits.push_back({f.base.begin, f.base.end, f.key, "fixed.\"" + f.key + "\"", f.at});
   for (std::size_t i = 0; i < edits.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (edits[i].begin < edits[j].end && edits[j].begin < edits[i].end)
-        throw ScenarioError(edits[i].at, edits[i].key,
-                            "edits the same base value as " + edits[j].key + " (" +
-                                edits[j].at.file + ":" + std::to_string(edits[j].at.line) + ")");
+        throw ScenarioError(edits[i].at, edits[i].sweepKey,
+                            "'" + edits[i].key + "' is a value that " + edits[j].sweepKey +
+                                " (line " + std::to_string(edits[j].at.line) +
+                                ") edits already, as '" + edits[j].key + "'");
 }
 
 } // namespace
@@ -541,18 +556,19 @@ SweepDefinition parseSweep(std::string_view text, const std::filesystem::path& f
   std::map<std::string, const SweepParameter*> byName;
   for (const SweepParameter& p : d.parameters)
     if (!byName.emplace(p.name, &p).second)
-      throw ScenarioError(p.at, "parameter", "the name " + p.name + " is used twice");
+      throw ScenarioError(p.at, p.section + ".name", "the name " + p.name + " is used twice");
   for (const SweepParameter& p : d.parameters) {
     if (p.zip.empty()) continue;
     const auto it = byName.find(p.zip);
     if (it == byName.end() || it->second == &p)
-      throw ScenarioError(p.at, "zip", "'" + p.zip + "' is not another parameter's name");
+      throw ScenarioError(p.zipAt, p.section + ".zip",
+                          "'" + p.zip + "' is not another parameter's name");
     const SweepParameter& lead = *it->second;
     if (!lead.zip.empty() || lead.drawn())
-      throw ScenarioError(p.at, "zip",
+      throw ScenarioError(p.zipAt, p.section + ".zip",
                           "'" + p.zip + "' must be a list or grid parameter that zips with none");
     if (lead.values.size() != p.values.size())
-      throw ScenarioError(p.at, "zip",
+      throw ScenarioError(p.zipAt, p.section + ".zip",
                           std::to_string(p.values.size()) + " values against " + p.zip + "'s " +
                               std::to_string(lead.values.size()) +
                               ": zipped lists have one length");

@@ -47,7 +47,8 @@ struct BaseValue {
 /// the base value times v / (the base value of the parameter's own key); written into `format`
 /// (its "{}" replaced by the number) for a string key.
 struct ParameterTarget {
-  std::string key; // "force[1].history"
+  std::string key;      // "force[1].history"
+  std::string sweepKey; // where the sweep file gives it: "parameter[1].also[2].key"
   SourcePosition at;
   double scale = 1, offset = 0;
   bool ratio = false;
@@ -68,7 +69,8 @@ struct SweepParameter {
   double mean = 0, sd = 0;              // Normal
   std::string zip;                      // the parameter whose values it follows, or ""
   std::vector<ParameterTarget> targets; // its key, then `also`
-  SourcePosition at;
+  std::string section;                  // "parameter[2]"
+  SourcePosition at, zipAt;
   bool drawn() const { return kind == ParameterKind::Uniform || kind == ParameterKind::Normal; }
 };
 

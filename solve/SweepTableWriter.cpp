@@ -240,7 +240,9 @@ std::string SweepTableWriter::csv() const {
   for (const SweepParameter& p : d_.parameters) out += "," + csvField(withUnits(p.name, p.unit));
   for (const Dataset& ds : datasets_)
     for (const std::string& c : ds.columns) {
-      const std::string base = dotted(ds.path) + "." + c;
+      // A signal's one column is named as its dataset (/control/cmg/torque_x): named once.
+      const bool named = ds.columns.size() == 1 && c == ds.path.substr(ds.path.rfind('/') + 1);
+      const std::string base = dotted(ds.path) + (named ? "" : "." + c);
       out += "," + csvField(withUnits(base + ".peak", ds.units)) + "," +
              csvField(withUnits(base + ".signed", ds.units)) + "," +
              csvField(withUnits(base + ".time", tu));

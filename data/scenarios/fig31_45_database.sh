@@ -3,7 +3,7 @@
 # array, for fig31_array_modes.toml, fig34_flexible_core.toml, fig38_pulse_magnitude.toml,
 # fig40_zero_g_station.toml, fig42_in_plane.toml, fig43_out_of_plane.toml,
 # fig44_two_modules.toml, fig45_four_modules.toml, fig45_twelve_appendages.toml and the sweeps
-# fig39_pulse_period_sweep.sh and fig41_station_mass_sweep.sh. In OUTDIR (default: this
+# fig39_sweep.toml and fig41_sweep.toml (flexdyn sweep). In OUTDIR (default: this
 # script's folder):
 #   decks/             flexdyn mesh station (core.bdf, module.bdf, ...) and
 #                      decks/full_noarrays.bdf (the zero-G station without its wings: the rigid

@@ -7,11 +7,12 @@
 //     peak at K_F, the stuck hinge's holding torque, energy = motor + friction work;
 //   fig48_cmg.toml (and its rigid wing): the CMG torque within its limit, the attitude error
 //     oscillating at the coupled wing's frequency after the stick;
-//   fig49_cmg_gain_sweep.sh: the table's shape and trends.
+//   fig49_sweep.toml (flexdyn sweep): the table's shape and trends.
 // The wing's database is made as the scenarios' headers say (mesh station, modes array).
 #include "solve/ResultsReader.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
+#include "tests/tools/SweepCsv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -348,35 +349,36 @@ TEST_F(ControlScenarios, Fig48AttitudeErrorOscillatesAtTheWingsFrequencyAfterThe
 
 TEST_F(ControlScenarios, Fig49SweepTabulatesFallingErrorAndRisingCmgTorque) {
   ASSERT_NO_FATAL_FAILURE(make("fig48"));
-  const fs::path script = fs::path(FLEXDYN_SOURCE_DIR) / "data/scenarios/fig49_cmg_gain_sweep.sh";
-  const flexdyn::test::RunResult run = flexdyn::test::runCommand(
-      "FLEXDYN='" + std::string(FLEXDYN_BINARY) + "' '" + script.string() +
-          "' --gains '0.001 0.01 0.1' --scenario fig48_cmg.toml sweep",
-      dir_);
+  std::ofstream(dir_ / "fig49_sweep.toml")
+      << flexdyn::test::shippedSweep("fig49_sweep.toml", "[0.001, 0.01, 0.1]");
+  const flexdyn::test::RunResult run =
+      flexdyn::test::runFlexdyn("sweep fig49_sweep.toml --out sweep -q", dir_);
   ASSERT_EQ(run.status, 0) << run.err;
-  std::ifstream in(dir_ / "sweep/fig49.csv");
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "K [1/s^2],attitude_error [rad],hinge_torque [lbf*in],"
-                  "transverse_moment [lbf*in],cmg_torque [lbf*in]");
+  const flexdyn::test::SweepCsv t = flexdyn::test::SweepCsv::read(dir_ / "sweep/sweep.csv");
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.header[3], "K [1/s^2]");
+  EXPECT_EQ(t.header[t.column("attitude_error.peak")], "attitude_error.peak [rad]");
+  // Per K the report's maxima: the attitude error, the hinge-axis torque, the larger transverse
+  // moment and the largest CMG torque.
   std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> row;
-    for (std::string field; std::getline(ss, field, ',');) row.push_back(std::stod(field));
-    ASSERT_EQ(row.size(), 5u) << line;
-    rows.push_back(row);
+  const std::string moment = "loads.array_1.modal_acceleration.moment.";
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    ASSERT_EQ(t.rows[i][1], "ok") << t.rows[i][2];
+    double cmg = 0;
+    for (const char* a : {"x", "y", "z"})
+      cmg = std::max(cmg, t.number(i, std::string("control.cmg.torque_") + a + ".peak"));
+    rows.push_back({t.number(i, "K"), t.number(i, "attitude_error.peak"),
+                    t.number(i, moment + "x.peak"),
+                    std::max(t.number(i, moment + "y.peak"), t.number(i, moment + "z.peak")), cmg});
   }
-  ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0][0], 0.001);
   EXPECT_EQ(rows[1][0], 0.01);
   EXPECT_EQ(rows[2][0], 0.1);
-  // K = 0.01 is the shipped fig48_cmg.toml: the same maxima (the table has 9 digits).
+  // K = 0.01 is the shipped fig48_cmg.toml: the same maxima, exactly (flexdyn peaks' numbers).
   const ResultsReader fig48(dir_ / "fig48.h5");
-  EXPECT_NEAR(rows[1][1],
-              peakOf(fig48, {"/control/cmg/attitude_error_x", "/control/cmg/attitude_error_y",
-                             "/control/cmg/attitude_error_z"}),
-              1e-8 * rows[1][1]);
+  EXPECT_EQ(rows[1][1],
+            peakOf(fig48, {"/control/cmg/attitude_error_x", "/control/cmg/attitude_error_y",
+                           "/control/cmg/attitude_error_z"}));
   // Measured (full sweep, docs/validation.md): error 0.0152, 0.0049, 0.0026 rad; CMG torque
   // 1774, 9221, 12000 (the limit from K = 0.02 on); transverse moment 50.8, 37.4, 22.1 in lbf;
   // the hinge-axis torque K_F throughout.
@@ -390,7 +392,7 @@ TEST_F(ControlScenarios, Fig49SweepTabulatesFallingErrorAndRisingCmgTorque) {
     EXPECT_LT(rows[i][3], rows[i - 1][3]);
   }
   EXPECT_NEAR(rows[2][4], kCmgLimit, 1e-8 * kCmgLimit);
-  EXPECT_EQ(slurp(dir_ / "sweep/fig49.png").substr(0, 4), "\x89PNG");
+  EXPECT_EQ(slurp(dir_ / "sweep/plots/attitude_error__K.png").substr(0, 4), "\x89PNG");
 }
 
 } // namespace

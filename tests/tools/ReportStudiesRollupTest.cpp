@@ -1,8 +1,8 @@
 // The report's load studies with the rollup array (Figures 31, 34-35, 38-45) through the CLI, on
 // the shipped files: data/scenarios/fig31_45_database.sh builds the database (the core and power
 // boom, the rollup wing of flexdyn mesh rollup-array, a module); each scenario is run as its
-// header says, the sweeps by their scripts. The report's trends, each against a closed form or
-// an independent computation:
+// header says, the sweeps by flexdyn sweep (fig39_sweep.toml, fig41_sweep.toml). The report's
+// trends, each against a closed form or an independent computation:
 //   Figure 31: the residual (rigid) part of each wing follows the station's acceleration, so the
 //     load's slope jumps at the pulse's corners by r / (M0 + 2 r) of the pulse's (the moment's
 //     by s / (M0 + 2 r)), r and s the residual mass and first moment that the kept modes leave
@@ -24,6 +24,7 @@
 #include "solve/ResultsReader.hpp"
 #include "tests/tools/ResultsColumn.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
+#include "tests/tools/SweepCsv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -146,21 +147,6 @@ double nearest(const std::vector<double>& freqs, double f) {
   return d;
 }
 
-/// Rows of a sweep script's CSV (header skipped), numbers only.
-std::vector<std::vector<double>> readCsv(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> row;
-    for (std::string field; std::getline(ss, field, ',');) row.push_back(std::stod(field));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 /// A number after `key` in a command's output (e.g. "total mass: "), the n-th such number.
 double numberAfter(const std::string& text, const std::string& key, int n = 0) {
   std::size_t at = text.find(key);
@@ -207,12 +193,30 @@ protected:
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
-  /// A sweep script of data/scenarios run from the test's directory.
-  static void sweep(const std::string& script, const std::string& args) {
-    const fs::path path = fs::path(FLEXDYN_SOURCE_DIR) / "data/scenarios" / script;
-    const flexdyn::test::RunResult r = flexdyn::test::runCommand(
-        "FLEXDYN='" + std::string(FLEXDYN_BINARY) + "' '" + path.string() + "' " + args, dir_);
+  /// The shipped sweep data/scenarios/NAME, its first list of values replaced by `values` (or
+  /// the whole file by `values` when it holds a newline), run from the test's directory (its
+  /// base scenario the copy there) into `out`.
+  static void sweep(const std::string& name, const std::string& values, const std::string& out) {
+    std::ofstream(dir_ / name) << (values.find('\n') == std::string::npos
+                                       ? flexdyn::test::shippedSweep(name, values)
+                                       : values);
+    const flexdyn::test::RunResult r =
+        flexdyn::test::runFlexdyn("sweep " + name + " --out " + out + " -q", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
+  }
+
+  /// The named columns of a sweep table's ok rows, as numbers.
+  static std::vector<std::vector<double>> sweepColumns(const fs::path& csv,
+                                                       const std::vector<std::string>& names) {
+    const flexdyn::test::SweepCsv t = flexdyn::test::SweepCsv::read(csv);
+    std::vector<std::vector<double>> rows;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      EXPECT_EQ(t.rows[i][1], "ok") << t.rows[i][2];
+      std::vector<double> row;
+      for (const std::string& n : names) row.push_back(t.number(i, n));
+      rows.push_back(row);
+    }
+    return rows;
   }
 
   static inline fs::path dir_;
@@ -402,10 +406,11 @@ TEST_F(ReportStudiesRollup, Fig39PeakLoadRisesAsThePulseNearsAModalPeriod) {
     EXPECT_LT(nearest(f, maxima[i].first), 0.04) << maxima[i].first;
     periods.push_back(1.0 / maxima[i].first);
   }
-  ASSERT_NO_FATAL_FAILURE(sweep("fig39_pulse_period_sweep.sh",
-                                "--periods '0.1 0.2 0.3 0.5 0.8 1.2 1.6 4 8 14 28' "
-                                "--scenario fig38_pulse_magnitude.toml sweep39"));
-  const std::vector<std::vector<double>> rows = readCsv(dir_ / "sweep39/fig39.csv");
+  ASSERT_NO_FATAL_FAILURE(
+      sweep("fig39_sweep.toml", "[0.1, 0.2, 0.3, 0.5, 0.8, 1.2, 1.6, 4, 8, 14, 28]", "sweep39"));
+  const std::vector<std::vector<double>> rows =
+      sweepColumns(dir_ / "sweep39/sweep.csv",
+                   {"pulse_duration", "loads.array_1.modal_acceleration.force.x.peak"});
   ASSERT_EQ(rows.size(), 11u);
   // Each interior maximum of the peak load against the duration lies within a factor 2 of one
   // of those modes' periods (measured: 0.3 s for 0.40 s, 1.2 s for 1.25 s, 14 s for 10.0 s), and
@@ -426,7 +431,8 @@ TEST_F(ReportStudiesRollup, Fig39PeakLoadRisesAsThePulseNearsAModalPeriod) {
   const double fundamental = *std::max_element(periods.begin(), periods.end());
   EXPECT_GT((*top)[0], 0.5 * fundamental);
   EXPECT_LT((*top)[0], 2.0 * fundamental);
-  EXPECT_EQ(slurp(dir_ / "sweep39/fig39.png").substr(0, 4), "\x89PNG");
+  EXPECT_EQ(slurp(dir_ / "sweep39/plots/loads_array_1__pulse_duration.png").substr(0, 4),
+            "\x89PNG");
   std::printf("Figure 39: maxima at T = %.2g, %.2g, %.2g s; periods %.3g %.3g %.3g s\n", at[0],
               at[1], at[2], periods[0], periods[1], periods[2]);
 }
@@ -442,10 +448,14 @@ TEST_F(ReportStudiesRollup, Fig40And41LoadFallsAsTheStationMassRises) {
   // Measured 18.53 and 6.64 lbf: the ratio of the total masses, 630.5 / 230.5, within 3 %.
   EXPECT_LT(zeroG, 0.5 * core);
   EXPECT_NEAR(core * (215.36 + wings) / (zeroG * (615.36 + wings)), 1.0, 0.03);
-  ASSERT_NO_FATAL_FAILURE(sweep("fig41_station_mass_sweep.sh",
-                                "--masses '215.36 615.36 2000 4000' --magnitudes '500 1000' "
-                                "--scenario fig40_zero_g_station.toml sweep41"));
-  const std::vector<std::vector<double>> rows = readCsv(dir_ / "sweep41/fig41.csv");
+  // The shipped masses cut to four, the pulse peaks to two.
+  const std::string fig41 = std::regex_replace(
+      flexdyn::test::shippedSweep("fig41_sweep.toml", "[215.36, 615.36, 2000, 4000]"),
+      std::regex("values = \\[500, 1000, 2000\\]"), "values = [500, 1000]");
+  ASSERT_NO_FATAL_FAILURE(sweep("fig41_sweep.toml", fig41, "sweep41"));
+  const std::vector<std::vector<double>> rows =
+      sweepColumns(dir_ / "sweep41/sweep.csv",
+                   {"station_mass", "pulse_peak", "loads.array_1.modal_acceleration.force.x.peak"});
   ASSERT_EQ(rows.size(), 8u);
   std::vector<double> perKilo; // peak per 1000 lbf of pulse, by mass
   for (std::size_t i = 0; i < rows.size(); i += 2) {
@@ -466,7 +476,7 @@ TEST_F(ReportStudiesRollup, Fig40And41LoadFallsAsTheStationMassRises) {
   const double last = perKilo[3] * (masses[3] + wings);
   for (std::size_t i = 0; i < perKilo.size(); ++i)
     EXPECT_NEAR(perKilo[i] * (masses[i] + wings) / last, 1.0, i < 2 ? 0.03 : 0.005) << masses[i];
-  EXPECT_EQ(slurp(dir_ / "sweep41/fig41.png").substr(0, 4), "\x89PNG");
+  EXPECT_EQ(slurp(dir_ / "sweep41/plots/loads_array_1__station_mass.png").substr(0, 4), "\x89PNG");
 }
 
 // ---- Figures 42-43 ---------------------------------------------------------------------------

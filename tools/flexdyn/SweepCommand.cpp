@@ -20,6 +20,7 @@
 #include "solve/SweepTableWriter.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -221,6 +222,10 @@ int runSweep(const std::vector<std::string>& args) {
   progress.toRun(toRun.size());
   progress.line(std::to_string(toRun.size()) + " of " + std::to_string(cases.size()) +
                 " cases to run, " + std::to_string(jobs) + " at a time");
+  // The cases share the cores: each gets its share of BLAS threads, unless the user chose.
+  const std::string threads = std::to_string(std::max<std::size_t>(1, availableCores() / jobs));
+  setenv("OPENBLAS_NUM_THREADS", threads.c_str(), 0);
+  setenv("OMP_NUM_THREADS", threads.c_str(), 0);
   InterruptSignals signals;
   std::size_t running = 0, started = 0;
   runCases(toRun, jobs, signals.flag(), [&](const CaseExit& e) {
@@ -236,11 +241,23 @@ int runSweep(const std::vector<std::string>& args) {
 
   // The rows on rank 0 (the cases that did not start are not_run), which writes the table.
   if (ranks) {
-    const std::vector<std::string> all = ranks->gather(solve::encodeRows(rows));
+    const std::string mine = solve::encodeRows(rows);
+    ranks->barrier(); // every rank done: what follows times the gather alone
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<std::string> all = ranks->gather(mine);
     if (rank != 0) return interrupted ? signals.exitCode() : 0;
     rows.clear();
-    for (const std::string& bytes : all)
-      for (solve::CaseRow& r : solve::decodeRows(bytes)) rows.push_back(std::move(r));
+    std::size_t bytes = 0;
+    for (const std::string& b : all) {
+      bytes += b.size();
+      for (solve::CaseRow& r : solve::decodeRows(b)) rows.push_back(std::move(r));
+    }
+    char b[160];
+    std::snprintf(
+        b, sizeof b, "gathered %zu rows (%zu bytes) from %d ranks in %.3f ms", rows.size(), bytes,
+        size,
+        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    progress.line(b);
   }
   const solve::SweepTableWriter table(d, cases, std::move(rows));
   std::string command = "flexdyn sweep";

@@ -1,7 +1,8 @@
 #pragma once
-// A sweep's plots (docs/sweep.md "Outputs"): for each varied parameter, one PNG per tabulated
-// results dataset (a panel per column: its peak in each ok case against the parameter's value)
-// and one of the attitude error, through gnuplot, into DIR/plots.
+// A sweep's plots (docs/sweep.md "Outputs"), for each varied parameter, through gnuplot into
+// DIR/plots: per appendage one PNG of its peak interface loads in each ok case against the
+// parameter's value (force components left, moment right, a panel each, both methods), one per
+// other tabulated dataset (a panel per column) and one of the attitude error.
 
 #include "solve/SweepCases.hpp"
 #include "solve/SweepDefinition.hpp"
