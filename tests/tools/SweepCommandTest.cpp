@@ -2,9 +2,10 @@
 // the 5-slug centre and the 2 Hz cantilever, a 10 lb step, cut to 0.5 s): a sweep whose cases
 // include ones that cannot run completes the others and names those; the table's peaks are
 // `flexdyn peaks`' numbers on each case's results file; the table is the same bytes at any
-// --jobs; an interrupted sweep resumes and runs no case twice (each case's results file written
-// once: its modification time, and the resumed run's progress lines); a bad sweep file fails
-// before any case runs, naming its line and key.
+// --jobs; a case killed by a signal is that case's failure; an interrupted sweep resumes and
+// runs no case twice (each case's results file written once: its modification time, and the
+// resumed run's progress lines); a deck's mode count gets one cache per count; a bad sweep file
+// fails before any case runs, naming its line and key.
 #include "tests/tools/RunFlexdyn.hpp"
 #include "tests/tools/SignalRun.hpp"
 #include "tests/tools/SweepCsv.hpp"
@@ -17,6 +18,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -205,6 +208,34 @@ TEST_F(SweepCommand, InterruptedSweepResumesAndRunsNoCaseTwice) {
       EXPECT_TRUE(again) << "case " << row[0] << " did not run";
     }
   }
+}
+
+TEST_F(SweepCommand, CrashedCaseIsThatCasesFailure) {
+  // Case 2's process is killed by SIGSEGV while it runs (as a crash would end it): that case
+  // fails with the signal named, the sweep goes on to case 3.
+  writeSweep("crash.toml", "[fixed]\n\"simulation.duration\" = 2.0\n[[parameter]]\nkey = "
+                           "\"station.mass\"\nvalues = [2.0, 3.0, 4.0]\n");
+  const pid_t pid = flexdyn::test::spawnFlexdyn(
+      dir_, {"sweep", "crash.toml", "--out", "crash", "--jobs", "1"}, "crash.err");
+  const auto second = [&] { return fs::exists(dir_ / "crash/cases/0002/log.txt"); };
+  int status = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!second() && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // The sweep's one child is case 2's simulate (Linux: /proc/PID/task/PID/children).
+  const std::string p = std::to_string(pid);
+  std::istringstream children(slurp("/proc/" + p + "/task/" + p + "/children"));
+  pid_t child = 0;
+  ASSERT_TRUE(children >> child) << "no child of the sweep";
+  kill(child, SIGSEGV);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(dir_ / "crash.err");
+  const Csv t = readCsv(dir_ / "crash/sweep.csv");
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0][1], "ok");
+  EXPECT_EQ(t.rows[1][1], "failed");
+  EXPECT_EQ(t.rows[1][2], "killed by signal 11 (Segmentation fault)");
+  EXPECT_EQ(t.rows[2][1], "ok");
 }
 
 TEST_F(SweepCommand, ModeCountFromADeckBuildsOneCachePerCount) {
