@@ -118,9 +118,16 @@ TEST_F(RunCommand, BadScenarioLeavesNoFolder) {
   EXPECT_EQ(slurp(dir_ / "kept/mine.txt"), "a user's file\n");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "kept"), fs::directory_iterator()), 1);
   flexdyn::test::expectNoTemporaries(dir_);
-  const Result usage = runFlexdyn("run t3.toml --format gif", dir_);
-  EXPECT_EQ(usage.status, 2);
-  EXPECT_NE(usage.err.find("--format must be png, svg or both"), std::string::npos);
+  // Bad options are said before anything runs.
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"run t3.toml --out bad --format gif", "--format must be png, svg or both"},
+           {"run t3.toml --out bad --listing-times 1,x", "--listing-times: 'x' is not a time"}}) {
+    const Result usage = runFlexdyn(args, dir_);
+    EXPECT_EQ(usage.status, 2) << args;
+    EXPECT_NE(usage.err.find(message), std::string::npos) << usage.err;
+    EXPECT_EQ(usage.err.find("flexdyn run: cache"), std::string::npos) << usage.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << args;
+  }
   const Result help = runFlexdyn("run --help", dir_);
   EXPECT_EQ(help.status, 0);
   for (const char* option : {"--out", "--csv", "--listing", "--checkpoint-interval",

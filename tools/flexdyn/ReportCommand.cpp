@@ -58,25 +58,6 @@ HtmlCell fraction(double v) {
   return {brief(100 * v) + " %", exact(v)};
 }
 
-std::vector<double> parseTimes(const std::string& list) {
-  std::vector<double> out;
-  std::stringstream ss(list);
-  for (std::string item; std::getline(ss, item, ',');) {
-    std::size_t used = 0;
-    double t = 0;
-    try {
-      t = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || item.find_first_not_of(" ", used) != std::string::npos || !std::isfinite(t))
-      throw UsageError{"--listing-times: '" + item + "' is not a time"};
-    out.push_back(t);
-  }
-  if (out.empty()) throw UsageError{"--listing-times: empty list"};
-  return out;
-}
-
 /// The output nearest t; throws for a t outside the file's span (by more than half a step).
 std::size_t nearestOutput(const solve::ResultsReader& r, double t) {
   const std::vector<double>& time = r.time();
@@ -194,7 +175,7 @@ int runReport(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parseOptions(kUsage, desc, pos, args, vm)) return 0;
   std::optional<std::vector<double>> times;
-  if (vm.count("listing-times")) times = parseTimes(vm["listing-times"].as<std::string>());
+  if (vm.count("listing-times")) times = parseListingTimes(vm["listing-times"].as<std::string>());
 
   const fs::path gnuplot = findGnuplot();
   std::string command = "flexdyn report";

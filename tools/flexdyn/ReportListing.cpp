@@ -1,8 +1,11 @@
 #include "ReportListing.hpp"
 
+#include "Command.hpp"
+
 #include "solve/SimulationSetup.hpp"
 #include "solve/SummaryListing.hpp"
 
+#include <cmath>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -146,6 +149,25 @@ std::string summaryListing(const solve::ResultsReader& r, const solve::Scenario&
     solve::writeSummaryListing(out, setup, one, one.time.back());
   }
   return out.str();
+}
+
+std::vector<double> parseListingTimes(const std::string& list) {
+  std::vector<double> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    double t = 0;
+    try {
+      t = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || item.find_first_not_of(" ", used) != std::string::npos || !std::isfinite(t))
+      throw UsageError{"--listing-times: '" + item + "' is not a time"};
+    out.push_back(t);
+  }
+  if (out.empty()) throw UsageError{"--listing-times: empty list"};
+  return out;
 }
 
 } // namespace flexdyn::cli

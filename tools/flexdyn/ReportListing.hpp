@@ -19,4 +19,8 @@ namespace flexdyn::cli {
 std::string summaryListing(const solve::ResultsReader& r, const solve::Scenario& scenario,
                            const std::vector<std::size_t>& rows);
 
+/// The times of `--listing-times T1,T2,..`; UsageError for an item that is not a finite number
+/// or an empty list.
+std::vector<double> parseListingTimes(const std::string& list);
+
 } // namespace flexdyn::cli

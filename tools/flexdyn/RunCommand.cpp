@@ -4,6 +4,7 @@
 // simulate, plot and report in this process.
 #include "Gnuplot.hpp"
 #include "Options.hpp"
+#include "ReportListing.hpp"
 #include "SimulationRun.hpp"
 
 #include "solve/Scenario.hpp"
@@ -70,6 +71,7 @@ int runRun(const std::vector<std::string>& args) {
   const std::string format = vm["format"].as<std::string>();
   if (format != "png" && format != "svg" && format != "both")
     throw UsageError{"--format must be png, svg or both, not '" + format + "'"};
+  if (vm.count("listing-times")) parseListingTimes(vm["listing-times"].as<std::string>());
   findGnuplot(); // the plots and the report need it: said before anything is built
 
   const fs::path file = vm["scenario"].as<std::string>();
