@@ -216,9 +216,6 @@ public:
     return out;
   }
 
-  const std::string& text() const { return text_; }
-  const std::filesystem::path& file() const { return file_; }
-
 private:
   void role(const toml::node* n, BaseValue::Role r) {
     if (n && n->is_string()) roles_[n] = r;

@@ -120,7 +120,9 @@ void runCases(const std::vector<CaseJob>& cases, std::size_t jobs,
       if (p == running[i].pid) {
         const Running r = running[i];
         running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-        done(ended(r, status));
+        CaseExit e = ended(r, status);
+        e.running = running.size();
+        done(e);
         any = true;
       } else {
         ++i;

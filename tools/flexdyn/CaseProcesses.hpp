@@ -30,6 +30,7 @@ struct CaseExit {
   std::size_t index = 0;
   solve::CaseStatus status = solve::CaseStatus::Failed;
   std::string message;
+  std::size_t running = 0; // cases still running as this one ended
 };
 
 /// Runs `cases` in order, `jobs` at a time; `done` gets each as it ends. Once `*interrupt` is

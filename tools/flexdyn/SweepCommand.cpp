@@ -20,8 +20,8 @@
 #include "solve/SweepTableWriter.hpp"
 
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -227,14 +227,11 @@ int runSweep(const std::vector<std::string>& args) {
   setenv("OPENBLAS_NUM_THREADS", threads.c_str(), 0);
   setenv("OMP_NUM_THREADS", threads.c_str(), 0);
   InterruptSignals signals;
-  std::size_t running = 0, started = 0;
   runCases(toRun, jobs, signals.flag(), [&](const CaseExit& e) {
-    ++started;
-    running = std::min(toRun.size() - started, jobs);
     solve::CaseRow row = finishedRow(d, folder, e.index, e.status, e.message);
     if (row.status != solve::CaseStatus::Interrupted)
       folder.record(row.index, {row.status, row.message});
-    progress.ended(row, *signals.flag() ? 0 : running);
+    progress.ended(row, e.running);
     rows.push_back(std::move(row));
   });
   const bool interrupted = *signals.flag() != 0;
