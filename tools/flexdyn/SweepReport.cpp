@@ -2,10 +2,10 @@
 
 #include "PeakFinder.hpp"
 #include "ReportFigures.hpp"
+#include "SweepFigures.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 
 namespace flexdyn::cli {
 
@@ -21,48 +21,6 @@ HtmlCell value(double v) {
 }
 HtmlCell whole(std::int64_t v) {
   return {std::to_string(v), std::to_string(v)};
-}
-
-std::string withUnits(const std::string& name, const std::string& units) {
-  return units.empty() ? name : name + " [" + units + "]";
-}
-
-/// The interface loads of one appendage: P for each method and quantity, from the table.
-struct AppendageLoads {
-  std::string name;
-  const solve::SweepPeaks* of[2][2] = {{nullptr, nullptr}, {nullptr, nullptr}}; // [method][F|M]
-};
-
-constexpr const char* kMethods[] = {"modal_acceleration", "modal_displacement"};
-constexpr const char* kQuantities[] = {"force", "moment"};
-
-/// The appendages whose four interface-load datasets the table holds, in its order; the other
-/// tabulated datasets in `rest`.
-std::vector<AppendageLoads> appendageLoads(const solve::SweepTable& t,
-                                           std::vector<const solve::SweepPeaks*>& rest) {
-  std::vector<AppendageLoads> out;
-  for (const solve::SweepPeaks& p : t.peaks) {
-    const std::string prefix = "/loads/";
-    const auto slash = p.path.find('/', prefix.size());
-    bool placed = false;
-    if (p.path.rfind(prefix, 0) == 0 && slash != std::string::npos && p.columns.size() == 3) {
-      const std::string J = p.path.substr(prefix.size(), slash - prefix.size());
-      for (int m = 0; m < 2; ++m)
-        for (int q = 0; q < 2; ++q)
-          if (p.path == prefix + J + "/" + kMethods[m] + "/" + kQuantities[q]) {
-            auto it = std::find_if(out.begin(), out.end(),
-                                   [&](const AppendageLoads& a) { return a.name == J; });
-            if (it == out.end()) it = out.insert(out.end(), AppendageLoads{J});
-            it->of[m][q] = &p;
-            placed = true;
-          }
-    }
-    if (!placed) rest.push_back(&p);
-  }
-  std::erase_if(out, [](const AppendageLoads& a) {
-    return !a.of[0][0] || !a.of[0][1] || !a.of[1][0] || !a.of[1][1];
-  });
-  return out;
 }
 
 void casesTable(HtmlPage& page, const solve::SweepTable& t) {
@@ -118,77 +76,6 @@ void otherEnvelopes(HtmlPage& page, const solve::SweepTable& t,
   page.table(table);
 }
 
-/// The figures of each peak against one input, over the ok cases in the input's order.
-class ParameterFigures {
-public:
-  ParameterFigures(const solve::SweepTable& t, const solve::SweepInput& in, std::size_t number)
-      : in_(in), number_(number) {
-    for (std::size_t i = 0; i < t.status.size(); ++i)
-      if (t.status[i] == "ok") cases_.push_back(i);
-    std::stable_sort(cases_.begin(), cases_.end(),
-                     [&](std::size_t a, std::size_t b) { return in.values[a] < in.values[b]; });
-    for (std::size_t i : cases_) x_.push_back(in.values[i]);
-    xlabel_ = withUnits(in.name, in.units);
-  }
-  bool empty() const { return cases_.empty(); }
-
-  /// Six panels, F left and M right, each with both methods.
-  NamedPlot loads(const AppendageLoads& a) const {
-    NamedPlot f{stem(a.name), figure(a.name + ": peak interface loads against " + in_.name)};
-    f.plot.columns = 2;
-    for (int q = 0; q < 2; ++q)
-      for (std::size_t c = 0; c < 3; ++c) {
-        const solve::SweepPeaks& ma = *a.of[0][q];
-        PlotPanel panel{
-            withUnits("peak " + std::string(kQuantities[q]) + " " + ma.columns[c], ma.units),
-            {column("modal acceleration", ma, c), column("modal displacement", *a.of[1][q], c)},
-            std::string(kQuantities[q]) + " " + ma.columns[c]};
-        f.plot.panels.push_back(std::move(panel));
-      }
-    return f;
-  }
-
-  /// The attitude error and each other tabulated dataset, a panel each.
-  NamedPlot others(const solve::SweepTable& t,
-                   const std::vector<const solve::SweepPeaks*>& rest) const {
-    NamedPlot f{stem("other"), figure("attitude error and other peaks against " + in_.name)};
-    PlotCurve error{"attitude error (" + t.attitudeErrorSource + ")", {}};
-    for (std::size_t i : cases_) error.y.push_back(t.attitudeErrorPeak[i]);
-    f.plot.panels.push_back({"peak attitude error [rad]", {error}, "attitude error"});
-    for (const solve::SweepPeaks* p : rest) {
-      PlotPanel panel{withUnits("peak", p->units), {}, p->path};
-      for (std::size_t c = 0; c < p->columns.size(); ++c)
-        panel.curves.push_back(column(p->columns[c], *p, c));
-      f.plot.panels.push_back(std::move(panel));
-    }
-    return f;
-  }
-
-private:
-  std::string stem(const std::string& what) const {
-    return "sweep_" + std::to_string(number_) + "_" + fileStem(what);
-  }
-  Plot figure(const std::string& title) const {
-    Plot p;
-    p.title = title;
-    p.xlabel = xlabel_;
-    p.x = &x_;
-    p.points = true;
-    return p;
-  }
-  PlotCurve column(const std::string& title, const solve::SweepPeaks& p, std::size_t c) const {
-    PlotCurve curve{title, {}};
-    for (std::size_t i : cases_) curve.y.push_back(p.peak[i * p.columns.size() + c]);
-    return curve;
-  }
-
-  const solve::SweepInput& in_;
-  std::size_t number_;
-  std::vector<std::size_t> cases_;
-  std::vector<double> x_;
-  std::string xlabel_;
-};
-
 } // namespace
 
 HtmlPage sweepReport(const solve::SweepTable& t, const std::string& command,
@@ -238,30 +125,23 @@ HtmlPage sweepReport(const solve::SweepTable& t, const std::string& command,
                  "error. Each case's scenario and results are in the sweep's cases/NNNN folder.");
   casesTable(page, t);
 
-  std::vector<const solve::SweepPeaks*> rest;
-  const std::vector<AppendageLoads> appendages = appendageLoads(t, rest);
+  const SweepLoads loads = sweepLoads(t);
   page.heading(2, "Envelope of the peak interface loads", "envelope");
   page.paragraph("Over the ok cases, per appendage and component: the value at the largest "
                  "|load| of any case, when it occurs in that case's run and which case it is, "
                  "by the modal-acceleration (MA) and the modal-displacement (MD) method.");
   if (ok == 0) page.paragraph("No case is ok: there is no envelope.");
-  for (const AppendageLoads& a : appendages) envelopeTable(page, a, t.attribute("units_time"));
-  otherEnvelopes(page, t, rest);
+  for (const AppendageLoads& a : loads.appendages)
+    envelopeTable(page, a, t.attribute("units_time"));
+  otherEnvelopes(page, t, loads.rest);
 
   page.heading(2, "Peaks against the parameters", "parameters");
   page.paragraph("Each case's peak |load| at each interface (both methods), its attitude error "
                  "and the other tabulated peaks, against each varied parameter; one marker per "
                  "ok case.");
-  std::deque<ParameterFigures> builders; // the figures' x values live here while rendered
-  std::vector<NamedPlot> figures;
-  for (const solve::SweepInput& in : t.inputs) {
-    const ParameterFigures& b = builders.emplace_back(t, in, builders.size());
-    if (b.empty()) continue;
-    for (const AppendageLoads& a : appendages) figures.push_back(b.loads(a));
-    figures.push_back(b.others(t, rest));
-  }
+  const SweepFigures figures(t);
   if (t.inputs.empty()) page.paragraph("The sweep varies no parameter.");
-  addFigures(page, figures, gnuplot);
+  addFigures(page, figures.figures, gnuplot);
 
   page.heading(2, "Sweep file", "sweep");
   page.preformatted(t.attribute("sweep"));
