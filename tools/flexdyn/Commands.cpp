@@ -36,7 +36,8 @@ const std::vector<Command>& commands() {
       {"mesh", "write a generated model (beam, lattice, t-beam, station) as decks", runMesh},
       {"plot", "PNG/SVG time histories of a results file through gnuplot", runPlot},
       {"peaks", "peak |value|, sign and time of each time history of a results file", runPeaks},
-      {"report", "one self-contained HTML loads report of a simulate results file", runReport},
+      {"report", "one self-contained HTML loads report of a simulate run or a sweep's table",
+       runReport},
       {"run", "the whole job of a scenario: modes from decks, simulation, plots and report",
        runRun},
   };

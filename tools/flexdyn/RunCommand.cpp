@@ -34,7 +34,8 @@ constexpr const char* kUsage =
     "  DIR/<stem>.html    the loads report (flexdyn report)\n"
     "A bad scenario writes nothing. Ctrl-C or SIGTERM stops the solve at its next output: the\n"
     "results up to then, their plots and the report (marked interrupted) are still written, and\n"
-    "flexdyn simulate --resume DIR/<stem>.h5 continues them (with --checkpoint-interval).";
+    "flexdyn simulate --resume DIR/<stem>.h5 --listing DIR/listing.txt continues them (then\n"
+    "flexdyn report DIR/<stem>.h5 writes their page again).";
 
 /// Removes the run's folder again if this run created it and did not get as far as results.
 struct FolderGuard {
