@@ -240,7 +240,7 @@ TEST_F(SweepCommand, CrashedCaseIsThatCasesFailure) {
 
 TEST_F(SweepCommand, ModeCountFromADeckBuildsOneCachePerCount) {
   // The cantilever from its deck (docs/scenario.md "Components from decks"), its mode count
-  // varied: 2 counts x 2 masses, 4 cases, 2 caches, each built once before the cases run.
+  // varied: 2 counts x 2 masses, 4 cases, 2 caches, each made once before the cases run.
   std::string base = slurp(dir_ / "base.toml");
   const std::string from = "database = \"cantilever.h5\"\ncomponent = \"cantilever\"\n",
                     to = "deck = \"" + std::string(FLEXDYN_SOURCE_DIR) +
@@ -253,13 +253,19 @@ TEST_F(SweepCommand, ModeCountFromADeckBuildsOneCachePerCount) {
   std::ofstream(dir_ / "deck.toml") << "scenario = \"deck_base.toml\"\n[[parameter]]\nkey = "
                                        "\"appendage[1].nmodes\"\nvalues = [3, 5]\n[[parameter]]\n"
                                        "key = \"station.mass\"\nvalues = [5.0, 6.0]\n";
+  // The base run first leaves its cache (5 modes) beside it: the sweep starts from it and
+  // builds only the 3-mode entry.
+  ASSERT_EQ(runFlexdyn("simulate deck_base.toml --out deck_base.h5 -q", dir_).status, 0);
   const auto r = runFlexdyn("sweep deck.toml --out deck --jobs 2", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
-  std::size_t built = 0;
-  for (std::size_t at = r.err.find("cache: built"); at != std::string::npos;
-       at = r.err.find("cache: built", at + 1))
-    ++built;
-  EXPECT_EQ(built, 2u) << r.err;
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = r.err.find(what); at != std::string::npos; at = r.err.find(what, at + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ(count("cache: built appendage[1]"), 1u) << r.err;
+  EXPECT_EQ(count("cache: reused appendage[1]"), 1u) << r.err;
   std::size_t caches = 0;
   for (const auto& e : fs::directory_iterator(dir_ / "deck/cache"))
     caches += e.path().string().ends_with(".cache.h5");

@@ -32,6 +32,7 @@ void link(const fs::path& cache, const fs::path& folder) {
 } // namespace
 
 void prepareCaseCaches(const std::vector<CaseWithDecks>& cases, const fs::path& cacheDir,
+                       const fs::path& seed,
                        const std::function<void(std::size_t, const std::string&)>& failed,
                        const std::function<void(const std::string&)>& progress) {
   std::map<std::string, std::vector<const CaseWithDecks*>> groups; // by their keys' hash
@@ -53,6 +54,7 @@ void prepareCaseCaches(const std::vector<CaseWithDecks>& cases, const fs::path& 
     // The first case's scenario read as if it lay in cacheDir: its cache is cacheDir/<hash>.
     const CaseWithDecks& first = *members.front();
     const fs::path cache = cacheDir / (hash + ".cache.h5");
+    if (!fs::exists(cache) && fs::is_regular_file(seed)) fs::copy_file(seed, cache);
     try {
       const solve::Scenario s = solve::parseScenario(first.text, cacheDir / (hash + ".toml"));
       for (const std::string& line : solve::describeCache(solve::updateComponentCache(s), "sweep"))

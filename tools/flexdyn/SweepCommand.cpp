@@ -108,8 +108,9 @@ std::map<std::size_t, solve::CaseRow> prepare(const solve::SweepDefinition& d,
     }
   }
   if (resume) progress.line(std::to_string(reused) + " cases done before, kept");
+  const fs::path seed = d.scenario.parent_path() / (d.scenario.stem().string() + ".cache.h5");
   prepareCaseCaches(
-      toRun, folder.path() / "cache",
+      toRun, folder.path() / "cache", seed,
       [&](std::size_t k, const std::string& why) { settled[k] = failedRow(k, why, folder.path()); },
       [&](const std::string& line) { progress.line(line.substr(line.find(": ") + 2)); });
   for (auto& [k, row] : settled) folder.record(k, {row.status, row.message});
