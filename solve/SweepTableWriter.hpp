@@ -53,12 +53,6 @@ public:
   SweepTableWriter(const SweepDefinition& d, const std::vector<SweepCase>& cases,
                    std::vector<CaseRow> rows);
 
-  /// A tabulated dataset: its path and columns (as in the results), in table order.
-  struct Dataset {
-    std::string path, units;
-    std::vector<std::string> columns;
-  };
-  const std::vector<Dataset>& datasets() const { return datasets_; }
   const std::vector<CaseRow>& rows() const { return rows_; }
   std::size_t count(CaseStatus s) const;
 
@@ -67,6 +61,12 @@ public:
   /// Writes the HDF5 table to `file` (the caller renames a temporary).
   void writeHdf5(const std::filesystem::path& file, const SweepRunInfo& info) const;
 
+private:
+  /// A tabulated dataset: its path and columns (as in the results), in table order.
+  struct Dataset {
+    std::string path, units;
+    std::vector<std::string> columns;
+  };
   /// Over the ok cases: per dataset column, the row (index into rows()) of the largest peak;
   /// rows().size() when no case is ok. The first such row on a tie.
   std::vector<std::vector<std::size_t>> envelope() const;
@@ -74,7 +74,6 @@ public:
   /// Case `row`'s peak of dataset d's column k, if the case has it.
   const CasePeak* peak(std::size_t row, std::size_t d, std::size_t k) const;
 
-private:
   const SweepDefinition& d_;
   const std::vector<SweepCase>& cases_;
   std::vector<CaseRow> rows_;

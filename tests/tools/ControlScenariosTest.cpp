@@ -392,7 +392,7 @@ TEST_F(ControlScenarios, Fig49SweepTabulatesFallingErrorAndRisingCmgTorque) {
     EXPECT_LT(rows[i][3], rows[i - 1][3]);
   }
   EXPECT_NEAR(rows[2][4], kCmgLimit, 1e-8 * kCmgLimit);
-  EXPECT_EQ(slurp(dir_ / "sweep/plots/attitude_error__K.png").substr(0, 4), "\x89PNG");
+  EXPECT_EQ(slurp(dir_ / "sweep/plots/attitude_and_other_peaks__K.png").substr(0, 4), "\x89PNG");
 }
 
 } // namespace

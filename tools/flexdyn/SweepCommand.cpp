@@ -6,7 +6,6 @@
 #include "CaseCaches.hpp"
 #include "CaseProcesses.hpp"
 #include "CaseRow.hpp"
-#include "Gnuplot.hpp"
 #include "InterruptSignals.hpp"
 #include "Options.hpp"
 #include "OutputLock.hpp"
@@ -267,8 +266,8 @@ int runSweep(const std::vector<std::string>& args) {
   });
   std::size_t plots = 0;
   try {
-    plots = writeSweepPlots(d, cases, table, folder.path() / "plots").size();
-  } catch (const GnuplotError& e) {
+    plots = writeSweepPlots(folder.path() / "sweep.h5", folder.path() / "plots").size();
+  } catch (const std::exception& e) { // gnuplot missing or failing: the table stands
     std::fprintf(stderr, "flexdyn sweep: warning: no plots: %s\n", e.what());
   }
 

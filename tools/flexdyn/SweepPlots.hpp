@@ -1,24 +1,18 @@
 #pragma once
-// A sweep's plots (docs/sweep.md "Outputs"), for each varied parameter, through gnuplot into
-// DIR/plots: per appendage one PNG of its peak interface loads in each ok case against the
-// parameter's value (force components left, moment right, a panel each, both methods), one per
-// other tabulated dataset (a panel per column) and one of the attitude error.
-
-#include "solve/SweepCases.hpp"
-#include "solve/SweepDefinition.hpp"
-#include "solve/SweepTableWriter.hpp"
+// A sweep's plots (docs/sweep.md "Outputs"): the figures of the table it has written
+// (SweepFigures over solve::readSweepTable, the figures flexdyn report of a sweep embeds) as
+// PNG files in DIR/plots: for each varied parameter, loads_<J>__<parameter>.png per appendage
+// (its six interface-load components' peaks in each ok case, both methods) and
+// attitude_and_other_peaks__<parameter>.png.
 
 #include <filesystem>
-#include <string>
 #include <vector>
 
 namespace flexdyn::cli {
 
-/// Writes the plots into `dir` (made when missing); returns their paths. GnuplotError when
-/// gnuplot is missing or fails.
-std::vector<std::filesystem::path> writeSweepPlots(const solve::SweepDefinition& d,
-                                                   const std::vector<solve::SweepCase>& cases,
-                                                   const solve::SweepTableWriter& table,
+/// Draws the figures of the sweep table `table` (sweep.h5) into `dir` (made when missing);
+/// returns their paths. GnuplotError when gnuplot is missing or fails.
+std::vector<std::filesystem::path> writeSweepPlots(const std::filesystem::path& table,
                                                    const std::filesystem::path& dir);
 
 } // namespace flexdyn::cli
