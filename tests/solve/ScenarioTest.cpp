@@ -1,6 +1,7 @@
 // Scenario file, structural part: a good file reads and builds; every bad key, type or value is
 // reported with file:line:column and the key.
 #include "solve/Scenario.hpp"
+#include "solve/SweepDefinition.hpp"
 #include "fem/DeckReader.hpp"
 #include "fem/ModelGenerators.hpp"
 #include "synth/ComponentModeBuilder.hpp"
@@ -134,10 +135,15 @@ TEST_F(ScenarioTest, RigidMasslessAndPlanarStations) {
   EXPECT_EQ(r.assembly.rigidCount(), 1);
 }
 
+// Every shipped scenario reads, and every shipped sweep (*_sweep.toml, docs/sweep.md) reads with
+// its base scenario.
 TEST_F(ScenarioTest, ShippedScenariosRead) {
   for (const auto& e : fs::directory_iterator(fs::path(FLEXDYN_SOURCE_DIR) / "data/scenarios"))
     if (e.path().extension() == ".toml") {
-      EXPECT_NO_THROW(solve::readScenario(e.path())) << e.path();
+      if (e.path().stem().string().ends_with("_sweep"))
+        EXPECT_NO_THROW(solve::readSweep(e.path())) << e.path();
+      else
+        EXPECT_NO_THROW(solve::readScenario(e.path())) << e.path();
     }
 }
 
