@@ -147,6 +147,9 @@ ForceTerm parseTerm(std::string_view text, const std::filesystem::path& baseDir)
   if (kind == "csv") {
     const std::filesystem::path p(std::string(trim(args)));
     if (p.empty()) throw ForceHistoryError("force history '" + std::string(term) + "': no path");
+    // The file system would stop at a NUL and read another file than the one named.
+    if (p.native().find('\0') != std::string::npos)
+      throw ForceHistoryError("force history 'csv:...': the path holds a NUL character");
     TabulatedForce table = ForceHistory::readCsv(p.is_relative() ? baseDir / p : p);
     table.start = start;
     return table;

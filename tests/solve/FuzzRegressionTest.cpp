@@ -28,3 +28,20 @@ TEST(FuzzRegression, ForceTableWhoseTimeSpanOverflowsIsRefused) {
   }
   fs::remove(csv);
 }
+
+// force_history: "csv:table.csv\0@3@0" read table.csv (the open stops at the NUL) under the name
+// "table.csv\0@3", whose describe() read back with a start time of 3: a path with a NUL is refused.
+TEST(FuzzRegression, CsvPathWithANulCharacterIsRefused) {
+  const fs::path csv =
+      fs::temp_directory_path() / ("flexdyn-fuzz-nul-" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(csv) << "1,1\n9,3\n";
+  try {
+    ForceHistory::parse("csv:" + csv.string() + std::string(1, '\0') + "@3@0");
+    ADD_FAILURE() << "no error";
+  } catch (const ForceHistoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("the path holds a NUL character"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(ForceHistory::parse("csv:" + csv.string() + "@3"));
+  fs::remove(csv);
+}
