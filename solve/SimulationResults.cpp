@@ -2,6 +2,7 @@
 
 #include "solve/ResultsFile.hpp"
 #include "solve/ResultsReader.hpp"
+#include "solve/ScenarioInputs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -341,6 +342,7 @@ SimulationResultsFile::SimulationResultsFile(const std::filesystem::path& file,
   w.attribute("/", "scenario", scenario.text);
   w.attribute("/", "scenario_file", scenario.file.string());
   w.attribute("/", "databases", joined(setup.databases, ";"));
+  w.attribute("/", "input_files", ScenarioInputDigest{}.listing(scenario)); // what resume checks
   if (!setup.cache.empty()) {
     std::vector<std::string> used; // one line per entry: section;deck;cache;component;key
     for (const CacheEntry& e : setup.cache)

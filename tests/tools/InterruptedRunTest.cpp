@@ -5,7 +5,7 @@
 // was, and the temporary the killed run was streaming to is refused as incomplete; and
 // `simulate --resume` continues an interrupted run from its checkpoint: 20 runs stopped at
 // random times, each resumed, equal the uninterrupted run bit for bit (Newmark), and within the
-// tolerances by CVODE.
+// tolerances by CVODE; a resume whose input files changed since the run began is refused.
 #include "solve/ResultsReader.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 #include "tests/tools/SignalRun.hpp"
@@ -172,6 +172,37 @@ TEST_F(InterruptedRun, CvodeRunsStoppedAndResumedAgreeWithinTheTolerances) {
                          EXPECT_LT(diff, 1e-5 * peak) << p << ", stopped at t = " << tStop;
                        }
                      });
+}
+
+TEST_F(InterruptedRun, ResumeRefusesARunWhoseInputFilesChanged) {
+  // A run stopped, then its database made again with other modes (mass-normalised): resuming
+  // would continue the old modes' state with the new ones. Refused, naming the file.
+  fs::copy_file(dir_ / "table1_table3_cantilever.h5", dir_ / "own.h5",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir_ / "own.toml") << std::regex_replace(
+      slurp(dir_ / "long.toml"), std::regex("table1_table3_cantilever\\.h5"), "own.h5");
+  ASSERT_NO_FATAL_FAILURE(flexdyn::test::expectInterrupted(
+      signalAfter("own.toml", "own_cut.h5", SIGINT, std::chrono::milliseconds(300)), SIGINT, dir_,
+      "own_cut.h5", "simulation interrupted at t = ", 100.0));
+  ASSERT_EQ(
+      runFlexdyn(
+          "modes " +
+              (fs::path(FLEXDYN_SOURCE_DIR) / "data/decks/table1_table3_cantilever.bdf").string() +
+              " --out own_mass.h5 --component cantilever --nmodes 10 --interface 1 "
+              "--normalize mass -q",
+          dir_)
+          .status,
+      0);
+  fs::copy_file(dir_ / "own_mass.h5", dir_ / "own.h5", fs::copy_options::overwrite_existing);
+  const std::string before = slurp(dir_ / "own_cut.h5");
+  const auto r = runFlexdyn("simulate --resume own_cut.h5", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("own_cut.h5: cannot resume: " + (dir_ / "own.h5").string() +
+                       " (changed) since the run began"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(slurp(dir_ / "own_cut.h5"), before);
+  flexdyn::test::expectNoTemporaries(dir_);
 }
 
 TEST_F(InterruptedRun, ResumeRefusesWhatItCannotContinue) {

@@ -4,8 +4,9 @@
 // `flexdyn peaks`' numbers on each case's results file; the table is the same bytes at any
 // --jobs; a case killed by a signal is that case's failure; an interrupted sweep resumes and
 // runs no case twice (each case's results file written once: its modification time, and the
-// resumed run's progress lines); a deck's mode count gets one cache per count; a bad sweep file
-// fails before any case runs, naming its line and key.
+// resumed run's progress lines), and runs again the cases whose input files changed; a deck's mode
+// count gets one cache per count; a bad sweep file fails before any case runs, naming its line and
+// key.
 #include "tests/tools/RunFlexdyn.hpp"
 #include "tests/tools/SignalRun.hpp"
 #include "tests/tools/SweepCsv.hpp"
@@ -208,6 +209,40 @@ TEST_F(SweepCommand, InterruptedSweepResumesAndRunsNoCaseTwice) {
       EXPECT_TRUE(again) << "case " << row[0] << " did not run";
     }
   }
+}
+
+TEST_F(SweepCommand, ResumeRunsAgainTheCasesWhoseInputFilesChanged) {
+  // Two cases read a database the sweep file does not name: --resume keeps them while it is
+  // unchanged, and runs both again once it holds other modes (another normalisation).
+  fs::copy_file(dir_ / "cantilever.h5", dir_ / "inputs.h5", fs::copy_options::overwrite_existing);
+  std::string base = slurp(dir_ / "base.toml");
+  const std::string from = "database = \"cantilever.h5\"";
+  ASSERT_NE(base.find(from), std::string::npos);
+  base.replace(base.find(from), from.size(), "database = \"inputs.h5\"");
+  std::ofstream(dir_ / "inputs_base.toml") << base;
+  std::ofstream(dir_ / "inputs.toml")
+      << "scenario = \"inputs_base.toml\"\n[[parameter]]\nkey = \"station.mass\"\nvalues = [2.0, "
+         "3.0]\n";
+  ASSERT_EQ(runFlexdyn("sweep inputs.toml --out inputs -q", dir_).status, 0);
+  const auto same = runFlexdyn("sweep inputs.toml --out inputs --resume", dir_);
+  ASSERT_EQ(same.status, 0) << same.err;
+  EXPECT_NE(same.err.find("2 cases done before, kept\n"), std::string::npos) << same.err;
+  EXPECT_EQ(same.err.find(" ok ("), std::string::npos) << same.err;
+
+  ASSERT_NO_FATAL_FAILURE(flexdyn::test::runFlexdynAll(
+      {"modes " + std::string(FLEXDYN_SOURCE_DIR) +
+       "/data/decks/table1_table3_cantilever.bdf --out inputs_mass.h5 --component cantilever "
+       "--nmodes 10 --interface 1 --normalize mass -q"},
+      dir_));
+  fs::copy_file(dir_ / "inputs_mass.h5", dir_ / "inputs.h5", fs::copy_options::overwrite_existing);
+  const auto changed = runFlexdyn("sweep inputs.toml --out inputs --resume", dir_);
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_NE(changed.err.find("0 cases done before, kept; 2 done before with input files that "
+                             "changed since, run again"),
+            std::string::npos)
+      << changed.err;
+  for (const char* c : {"case 1 ok (", "case 2 ok ("})
+    EXPECT_NE(changed.err.find(c), std::string::npos) << c << "\n" << changed.err;
 }
 
 TEST_F(SweepCommand, CrashedCaseIsThatCasesFailure) {

@@ -7,6 +7,7 @@
 
 #include "solve/ResultsReader.hpp"
 #include "solve/Scenario.hpp"
+#include "solve/ScenarioInputs.hpp"
 #include "solve/SimulationResults.hpp"
 
 #include <cmath>
@@ -64,6 +65,18 @@ int runSimulate(const std::vector<std::string>& args) {
     if (!text || !file) throw std::runtime_error(resumed.string() + ": no scenario to resume");
     return solve::parseScenario(*text, *file);
   }();
+  if (resume) { // the files the run read hold what they held when it began
+    const auto before = solve::ResultsReader(resumed).rootAttribute("input_files");
+    const std::vector<std::string> changed =
+        before ? solve::changedInputs(*before, solve::ScenarioInputDigest{}.listing(scenario))
+               : std::vector<std::string>{};
+    if (!changed.empty()) {
+      std::string list;
+      for (const std::string& c : changed) list += (list.empty() ? "" : ", ") + c;
+      throw std::runtime_error(resumed.string() + ": cannot resume: " + list +
+                               " since the run began; run the scenario again from the start");
+    }
+  }
   solve::SimulationSetup setup = setUpSimulation(scenario, "simulate");
   if (resume) { // the control systems' discrete state must be this scenario's
     const std::size_t need = setup.loop ? setup.loop->discreteSize() : 0;

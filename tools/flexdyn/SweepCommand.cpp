@@ -14,6 +14,7 @@
 
 #include "mpi/comm/MpiRanks.hpp"
 #include "solve/CaseScenario.hpp"
+#include "solve/ScenarioInputs.hpp"
 #include "solve/SweepCases.hpp"
 #include "solve/SweepDefinition.hpp"
 #include "solve/SweepTableWriter.hpp"
@@ -92,21 +93,36 @@ std::map<std::size_t, solve::CaseRow> prepare(const solve::SweepDefinition& d,
   std::map<std::size_t, solve::CaseRow> settled;
   std::vector<CaseWithDecks> toRun;
   std::size_t reused = 0;
+  std::size_t changed = 0;
+  solve::ScenarioInputDigest digest;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::size_t k = cases[i].index;
-    if (resume && folder.outcome(k, texts[i])) {
-      ++reused;
-      continue;
-    }
-    folder.writeScenario(k, texts[i]);
-    const fs::path file = folder.caseFolder(k) / "scenario.toml";
+    std::optional<solve::Scenario> scenario;
+    std::string invalid;
     try {
-      toRun.push_back({k, folder.caseFolder(k), texts[i], solve::parseScenario(texts[i], file)});
+      scenario = solve::parseScenario(texts[i], folder.caseFolder(k) / "scenario.toml");
     } catch (const solve::ScenarioError& e) {
-      settled[k] = failedRow(k, e.what(), folder.path());
+      invalid = e.what();
     }
+    const std::string inputs = scenario ? digest(*scenario) : "";
+    if (resume && folder.outcome(k, texts[i])) {
+      if (folder.inputs(k) == inputs) {
+        ++reused;
+        continue;
+      }
+      ++changed;
+    }
+    folder.writeScenario(k, texts[i], inputs);
+    if (scenario)
+      toRun.push_back({k, folder.caseFolder(k), texts[i], std::move(*scenario)});
+    else
+      settled[k] = failedRow(k, invalid, folder.path());
   }
-  if (resume) progress.line(std::to_string(reused) + " cases done before, kept");
+  if (resume)
+    progress.line(std::to_string(reused) + " cases done before, kept" +
+                  (changed ? "; " + std::to_string(changed) +
+                                 " done before with input files that changed since, run again"
+                           : ""));
   const fs::path seed = d.scenario.parent_path() / (d.scenario.stem().string() + ".cache.h5");
   prepareCaseCaches(
       toRun, folder.path() / "cache", seed,

@@ -96,11 +96,20 @@ void SweepFolder::record(std::size_t index, const Outcome& o) const {
             std::string(solve::toString(o.status)) + "\n" + message + "\n");
 }
 
-void SweepFolder::writeScenario(std::size_t index, const std::string& text) const {
+std::string SweepFolder::inputs(std::size_t index) const {
+  const fs::path file = caseFolder(index) / "inputs.txt";
+  std::string text = fs::exists(file) ? slurp(file) : "";
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  return text;
+}
+
+void SweepFolder::writeScenario(std::size_t index, const std::string& text,
+                                const std::string& inputs) const {
   const fs::path folder = caseFolder(index);
   fs::create_directories(folder);
   fs::remove(folder / "outcome.txt");
   writeText(folder / "scenario.toml", text);
+  writeText(folder / "inputs.txt", inputs + "\n");
 }
 
 } // namespace flexdyn::cli

@@ -2,8 +2,10 @@
 // A sweep's output folder DIR (docs/sweep.md "Outputs", "Interruption and resume"):
 // DIR/manifest.txt names the sweep (its file and the hashes of its text and of the base
 // scenario's), and each case's folder DIR/cases/NNNN holds its scenario.toml and, once it has
-// run to an end, outcome.txt (its status, ok or failed, and message). --resume skips exactly
-// the cases whose outcome is there and whose scenario.toml is the one the sweep gives them now.
+// run to an end, outcome.txt (its status, ok or failed, and message), and inputs.txt (the
+// digest of the files its scenario reads, solve/ScenarioInputs). --resume skips exactly the
+// cases whose outcome is there and whose scenario.toml and input files are the ones the sweep
+// gives them now.
 
 #include "solve/SweepDefinition.hpp"
 #include "solve/SweepTableWriter.hpp"
@@ -35,8 +37,11 @@ public:
   std::optional<Outcome> outcome(std::size_t index, const std::string& scenarioText) const;
   /// Records the case's end (atomically).
   void record(std::size_t index, const Outcome& o) const;
-  /// Writes the case's scenario (atomically) and forgets any outcome it had.
-  void writeScenario(std::size_t index, const std::string& text) const;
+  /// The digest of the case's input files when its scenario was written ("" when none).
+  std::string inputs(std::size_t index) const;
+  /// Writes the case's scenario and its inputs' digest (atomically) and forgets any outcome it
+  /// had.
+  void writeScenario(std::size_t index, const std::string& text, const std::string& inputs) const;
 
 private:
   std::filesystem::path dir_;
