@@ -190,10 +190,11 @@ double evaluate(const ForceTerm& term, double t) {
           return s >= 0.0 ? f.magnitude : 0.0;
         } else if constexpr (std::is_same_v<T, TrianglePulse>) {
           if (s < 0.0 || s > f.duration) return 0.0;
-          return f.peak * (1.0 - std::abs(2.0 * s / f.duration - 1.0));
+          // s / D first, here and below: 2 s (or pi s) overflows for a pulse longer than 9e307
+          return f.peak * (1.0 - std::abs(2.0 * (s / f.duration) - 1.0));
         } else if constexpr (std::is_same_v<T, HalfSinePulse>) {
           if (s < 0.0 || s > f.duration) return 0.0;
-          return f.magnitude * std::sin(std::numbers::pi * s / f.duration);
+          return f.magnitude * std::sin(std::numbers::pi * (s / f.duration));
         } else {
           const auto& x = f.time;
           if (s <= x.front()) return f.value.front();

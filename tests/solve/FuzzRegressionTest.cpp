@@ -1,10 +1,12 @@
-// Inputs the fuzz targets of tools/fuzz found (tools/fuzz/README.md "Figures"), each refused
-// with a typed error that names what is wrong.
+// Inputs the fuzz targets of tools/fuzz found (tools/fuzz/README.md "Figures"): each refused
+// with a typed error that names what is wrong, or evaluated to its finite value.
 #include "solve/ForceHistory.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <numbers>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -44,4 +46,21 @@ TEST(FuzzRegression, CsvPathWithANulCharacterIsRefused) {
   }
   EXPECT_NO_THROW(ForceHistory::parse("csv:" + csv.string() + "@3"));
   fs::remove(csv);
+}
+
+// force_history: a pulse longer than half the largest number (triangle:-5:1e308) overflowed in
+// 2 s / D near its end (2 s = inf, a force of +inf), a half-sine's pi s / D likewise (sin(inf),
+// a NaN). Reference values: the closed forms P (1 - |2 s/D - 1|) and F sin(pi s/D).
+TEST(FuzzRegression, PulseLongerThanHalfTheLargestNumberStaysFinite) {
+  const ForceHistory triangle = ForceHistory::parse("triangle:-5:1e308");
+  EXPECT_NEAR(triangle(0.99e308), -5.0 * 0.02, 1e-12);
+  EXPECT_EQ(triangle(1e308), 0.0);
+  EXPECT_NEAR(triangle(0.5e308), -5.0, 1e-12);
+  const ForceHistory sine = ForceHistory::parse("half-sine:2:1.6e308");
+  EXPECT_NEAR(sine(1.2e308), 2.0 * std::sin(0.75 * std::numbers::pi), 1e-12);
+  EXPECT_NEAR(sine(1.6e308), 0.0, 1e-12);
+  // The fuzz input itself (seeds/force_history/long_triangle): every term finite.
+  const ForceHistory found = ForceHistory::parse("step:1e+3 + triangle:-5:1e308 + half-sine:2:.5");
+  for (double t : {0.0, 0.25, 1e300, 0.5e308, 0.99e308, 1e308})
+    EXPECT_TRUE(std::isfinite(found(t))) << t;
 }
