@@ -33,7 +33,8 @@ void addComponent(const std::optional<ComponentRef>& r, std::vector<fs::path>& f
 void addHistory(const std::string& spec, const fs::path& dir, std::vector<fs::path>& files) {
   if (spec.find("csv:") == std::string::npos) return;
   try {
-    for (const ForceTerm& t : ForceHistory::parse(spec, dir).terms())
+    const ForceHistory h = ForceHistory::parse(spec, dir);
+    for (const ForceTerm& t : h.terms())
       if (const auto* table = std::get_if<TabulatedForce>(&t)) files.emplace_back(table->source);
   } catch (const ForceHistoryError&) {
     // unreadable: the run names it; the scenario text still tells the case apart

@@ -28,7 +28,8 @@ std::string scenarioText(const fs::path& deck) {
   return "[units]\nlength = \"m\"\nmass = \"kg\"\ntime = \"s\"\nforce = \"N\"\n\n"
          "[station]\nname = \"hub\"\nmass = 100.0\ninertia = [[10.0, 0.0, 0.0], [0.0, 10.0, "
          "0.0], [0.0, 0.0, 10.0]]\n\n"
-         "[[appendage]]\nname = \"wing\"\ndatabase = \"wing.h5\"\ncomponent = \"wing\"\n"
+         "[[appendage]]\nname = \"wing\"\ndatabase = \"wing.h5\"\ncomponent = \"wing\"\nmodes = "
+         "\"all\"\n"
          "attach_point = [1.0, 0.0, 0.0]\nhinge_axes = [[0.0, 0.0, 1.0]]\n"
          "hinge_torque = [\"csv:torque.csv\"]\n\n"
          "[[appendage]]\nname = \"boom\"\ndeck = \"" +
@@ -48,6 +49,7 @@ std::string scenarioText(const fs::path& deck) {
 TEST(ScenarioInputs, ListsEveryFileTheScenarioReadsOnce) {
   const fs::path dir = test::emptyDirectory("flexdyn-scenario-inputs");
   const fs::path deck = kSource / "data/decks/cantilever_beam_free.bdf"; // INCLUDEs a .inc
+  for (const char* f : {"torque.csv", "push.csv", "cmd.csv"}) write(dir / f, "0,0\n1,1\n");
   const solve::Scenario s = solve::parseScenario(scenarioText(deck), dir / "case.toml");
   const std::vector<fs::path> files = solve::scenarioInputFiles(s);
   const std::vector<fs::path> expected = {
