@@ -9,9 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wpedantic)
-# GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC bug 105329).
+# GCC 12 at -O3 reports false -Wrestrict, -Wstringop-overflow and -Warray-bounds inside
+# std::string concatenation (GCC bugs 105329, 105651): 29 of them in a clean build, none in our
+# code. Clang and GCC 13 keep the warnings.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-restrict)
+  add_compile_options(-Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
 endif()
 option(FLEXDYN_SANITIZE "Build everything with ASan and UBSan (tools/fuzz/README.md)" OFF)
 option(FLEXDYN_FUZZ "Build the libFuzzer targets of tools/fuzz (clang, ASan, UBSan)" OFF)
