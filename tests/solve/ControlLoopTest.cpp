@@ -467,7 +467,8 @@ TEST(ControlLoop, EvaluationsDoNotAllocate) {
   solve::ControlLoop loop(*sys, {});
   control::ReactionJetParameters jp;
   jp.channels.push_back({2, 2, 0.5, 0.5 * deg, 0.1 * deg, 0});
-  loop.addReactionJets("rcs", jp, {}, zJets(jp));
+  const std::vector<solve::JetMount> mounts = zJets(jp); // adds the jets to jp: before the call
+  loop.addReactionJets("rcs", jp, {}, mounts);
   control::SimplifiedCmgParameters cp;
   cp.channels.push_back({0, 1e6, 0.1, 1, 2, 1000});
   cp.cmgLoop = true;
