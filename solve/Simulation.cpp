@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <optional>
@@ -199,10 +200,17 @@ struct Cvode {
   }
 };
 
+/// CVODE's name of a return flag ("CV_CONV_FAILURE"); the string CVODE mallocs is freed.
+std::string flagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "flag " + std::to_string(flag);
+  std::free(name);
+  return s;
+}
+
 void check(int flag, const char* what) {
   if (flag < 0)
-    throw std::runtime_error(std::string("CVODE set-up failed in ") + what + ": " +
-                             CVodeGetReturnFlagName(flag));
+    throw std::runtime_error(std::string("CVODE set-up failed in ") + what + ": " + flagName(flag));
 }
 
 /// Output recording (or streaming, SimulationOptions::output) and failure reports shared by the
@@ -433,7 +441,7 @@ void runCvode(FirstOrderSystem& system, const Eigen::VectorXd& y0, const Simulat
       out.fail(Recorder::statusOf(ud.last), ud.lastTime, Recorder::describe(ud.last));
     else
       out.fail(SimulationStatus::IntegratorFailure, tcur,
-               std::string("CVODE ") + CVodeGetReturnFlagName(flag) +
+               "CVODE " + flagName(flag) +
                    (ud.last != EvaluationStatus::Ok
                         ? " (last evaluation: " + Recorder::describe(ud.last) + ")"
                         : std::string()) +
