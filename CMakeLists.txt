@@ -125,7 +125,8 @@ endif()
 
 # MPI for flexdyn sweep under mpirun (mpi/comm, docs/sweep.md "MPI"): MPI only, in a module with
 # its own symbol scope as the SLEPc engine's (the programs link libmpiseq's stub MPI_Init).
-# Built whenever MPI is found, except under the sanitizers (no RTLD_DEEPBIND with ASan).
+# Built whenever MPI is found, except under the sanitizers, the fuzz build too (ASan refuses
+# RTLD_DEEPBIND: the program would die in dlopen instead of saying it has no MPI).
 if(NOT MPI_C_FOUND)
   find_package(MPI QUIET COMPONENTS C)
 endif()
@@ -135,7 +136,7 @@ set_target_properties(flexdyn_comm PROPERTIES POSITION_INDEPENDENT_CODE ON) # en
 target_include_directories(flexdyn_comm PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(flexdyn_comm PUBLIC ${CMAKE_DL_LIBS})
 set(FLEXDYN_HAVE_MPI_RANKS OFF)
-if(MPI_C_FOUND AND NOT FLEXDYN_SANITIZE)
+if(MPI_C_FOUND AND NOT FLEXDYN_SANITIZE AND NOT FLEXDYN_FUZZ)
   set(FLEXDYN_HAVE_MPI_RANKS ON)
   file(GLOB ranks_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mpi/comm/detail/module/*.cpp)
   add_library(flexdyn_mpi_ranks MODULE ${ranks_srcs})
