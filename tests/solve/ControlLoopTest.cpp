@@ -84,7 +84,7 @@ TEST(ControlLoop, HeldHingeMovesAsTheFixedAppendage) {
   const auto wing = test::floatingWing();
   const Eigen::Matrix3d toY =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const synth::AppendageModel am{"wing", wing, {0, 1, 2}, 11, {}, toY};
+  const synth::AppendageModel am{"wing", wing, {0, 1, 2}, 11, Eigen::Vector3d::Zero(), toY};
   solve::CoupledSystem hinged(st, {{am, {{0, 0, 1}}, std::nullopt, {}}}, {}, {});
   solve::CoupledSystem fixed(st, {{am, {}, std::nullopt, {}}}, {}, {});
   Eigen::VectorXd yf = fixed.restState();

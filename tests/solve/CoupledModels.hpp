@@ -133,8 +133,9 @@ inline FloatingStation floatingStation(bool motionDependent) {
   const synth::StationModel st = floatingCore();
   const Eigen::Matrix3d toY =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const synth::AppendageModel right{"right", wing, {0, 1, 2}, 11, {}, toY};
-  const synth::AppendageModel left{"left", wing, {0, 1, 2}, 1, {}, toY.transpose()};
+  const synth::AppendageModel right{"right", wing, {0, 1, 2}, 11, Eigen::Vector3d::Zero(), toY};
+  const synth::AppendageModel left{"left",         wing, {0, 1, 2}, 1, Eigen::Vector3d::Zero(),
+                                   toY.transpose()};
   std::vector<solve::AppendageInput> in{{right, {{1, 0, 0}}, std::nullopt, {}},
                                         {left, {{0, 0, 1}, {1, 0, 0}}, std::nullopt, {}}};
   solve::CoupledOptions o;

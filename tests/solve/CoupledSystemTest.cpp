@@ -169,7 +169,7 @@ TEST(CoupledSystem, KineticEnergyIsThePointSum) {
   st.modes = {0, 1, 2};
   const std::vector<Eigen::Vector3d> axes{{0, 0, 1}, {1, 0.2, 0}};
   const Eigen::Matrix3d Csj = rotation(35, {1, 1, 0});
-  const synth::AppendageModel am{"arm", arm, {0, 1, 2, 3}, 3, {}, Csj};
+  const synth::AppendageModel am{"arm", arm, {0, 1, 2, 3}, 3, Eigen::Vector3d::Zero(), Csj};
   CoupledSystem sys(st, {{am, axes, std::nullopt, {}}}, {}, {});
   ASSERT_EQ(sys.nu(), 6 + 3 + 2 + 4);
 

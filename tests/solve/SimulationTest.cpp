@@ -166,7 +166,8 @@ TEST(Simulation, ErrorConvergesWithTheTolerance) {
   st.name = "core";
   st.component = core;
   st.modes = {6, 7};
-  const synth::AppendageModel am{"wing", wing, {0, 1}, 7, {}, Eigen::Matrix3d::Identity()};
+  const synth::AppendageModel am{
+      "wing", wing, {0, 1}, 7, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()};
   solve::CoupledSystem sys(st, {{am, {{1, 0, 0}, {0, 0, 1}}, std::nullopt, {}}}, {}, {});
   Eigen::VectorXd y0 = sys.restState();
   y0.segment<3>(sys.nq() + 3) << 0.1, -0.05, 0.2;

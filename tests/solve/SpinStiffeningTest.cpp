@@ -106,8 +106,12 @@ std::unique_ptr<solve::CoupledSystem> spinningStation(const std::vector<std::int
   st.rigid.mass = 1e9;
   st.rigid.inertia = 1e9 * Eigen::Matrix3d::Identity();
   st.rigidDofs = {false, false, false, false, false, true};
-  const synth::AppendageModel app{"blade",      beam().modes, modes,
-                                  std::nullopt, {},           Eigen::Matrix3d::Identity()};
+  const synth::AppendageModel app{"blade",
+                                  beam().modes,
+                                  modes,
+                                  std::nullopt,
+                                  Eigen::Vector3d::Zero(),
+                                  Eigen::Matrix3d::Identity()};
   solve::CoupledOptions o;
   o.motionDependentTerms = true;
   o.spinStiffening = stiffening;
@@ -330,16 +334,20 @@ TEST(SpinStiffening, NeedsTheMotionDependentTermsAndTheInvariants) {
   synth::StationModel st;
   st.rigid.mass = 1e3;
   st.rigid.inertia = 1e3 * Eigen::Matrix3d::Identity();
-  const synth::AppendageModel app{"blade",      beam().modes, {0, 1},
-                                  std::nullopt, {},           Eigen::Matrix3d::Identity()};
+  const synth::AppendageModel app{"blade",
+                                  beam().modes,
+                                  {0, 1},
+                                  std::nullopt,
+                                  Eigen::Vector3d::Zero(),
+                                  Eigen::Matrix3d::Identity()};
   solve::CoupledOptions o;
   o.spinStiffening = true;
   EXPECT_THROW(solve::CoupledSystem(st, {{app, {}, std::nullopt, {}}}, {}, {}, o),
                solve::CoupledSystemError);
   auto bare = std::make_shared<synth::ComponentModes>(*beam().modes);
   bare->geometricStiffness.reset();
-  const synth::AppendageModel plain{"blade",      bare, {0, 1},
-                                    std::nullopt, {},   Eigen::Matrix3d::Identity()};
+  const synth::AppendageModel plain{
+      "blade", bare, {0, 1}, std::nullopt, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()};
   o.motionDependentTerms = true;
   try {
     solve::CoupledSystem sys(st, {{plain, {}, std::nullopt, {}}}, {}, {}, o);
