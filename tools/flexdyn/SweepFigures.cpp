@@ -16,9 +16,8 @@ constexpr const char* kQuantities[] = {"force", "moment"};
 /// The figures of each peak against one input, over the ok cases in the input's order.
 class ParameterFigures {
 public:
-  ParameterFigures(const solve::SweepTable& t, const solve::SweepInput& in, std::size_t number,
-                   std::vector<double>& x)
-      : in_(in), number_(number), x_(x) {
+  ParameterFigures(const solve::SweepTable& t, const solve::SweepInput& in, std::vector<double>& x)
+      : in_(in), x_(x) {
     for (std::size_t i = 0; i < t.status.size(); ++i)
       if (t.status[i] == "ok") cases_.push_back(i);
     std::stable_sort(cases_.begin(), cases_.end(),
@@ -30,7 +29,8 @@ public:
 
   /// Six panels, F left and M right, each with both methods.
   NamedPlot loads(const AppendageLoads& a) const {
-    NamedPlot f{stem(a.name), figure(a.name + ": peak interface loads against " + in_.name)};
+    NamedPlot f{stem("loads_" + fileStem(a.name)),
+                figure(a.name + ": peak interface loads against " + in_.name)};
     f.plot.columns = 2;
     for (int q = 0; q < 2; ++q)
       for (std::size_t c = 0; c < 3; ++c) {
@@ -47,7 +47,8 @@ public:
   /// The attitude error and each other tabulated dataset, a panel each.
   NamedPlot others(const solve::SweepTable& t,
                    const std::vector<const solve::SweepPeaks*>& rest) const {
-    NamedPlot f{stem("other"), figure("attitude error and other peaks against " + in_.name)};
+    NamedPlot f{stem("attitude_and_other_peaks"),
+                figure("attitude error and other peaks against " + in_.name)};
     PlotCurve error{"attitude error (" + t.attitudeErrorSource + ")", {}};
     for (std::size_t i : cases_) error.y.push_back(t.attitudeErrorPeak[i]);
     f.plot.panels.push_back({"peak attitude error [rad]", {error}, "attitude error"});
@@ -61,9 +62,8 @@ public:
   }
 
 private:
-  std::string stem(const std::string& what) const {
-    return "sweep_" + std::to_string(number_) + "_" + fileStem(what);
-  }
+  /// The file name of DIR/plots (docs/sweep.md "Outputs"): what it shows, then the input's name.
+  std::string stem(const std::string& what) const { return what + "__" + fileStem("/" + in_.name); }
   Plot figure(const std::string& title) const {
     Plot p;
     p.title = title;
@@ -79,7 +79,6 @@ private:
   }
 
   const solve::SweepInput& in_;
-  std::size_t number_;
   std::vector<std::size_t> cases_;
   std::vector<double>& x_;
   std::string xlabel_;
@@ -117,8 +116,7 @@ SweepLoads sweepLoads(const solve::SweepTable& t) {
 SweepFigures::SweepFigures(const solve::SweepTable& t) {
   const SweepLoads loads = sweepLoads(t);
   for (const solve::SweepInput& in : t.inputs) {
-    const std::size_t number = xs_.size();
-    const ParameterFigures b(t, in, number, xs_.emplace_back());
+    const ParameterFigures b(t, in, xs_.emplace_back());
     if (b.empty()) continue;
     for (const AppendageLoads& a : loads.appendages) figures.push_back(b.loads(a));
     figures.push_back(b.others(t, loads.rest));

@@ -31,7 +31,9 @@ struct SweepLoads {
 };
 SweepLoads sweepLoads(const solve::SweepTable& t);
 
-/// The figures of `t` (which must outlive them), with the x values they point at.
+/// The figures of `t` (which must outlive them), with the x values they point at. Each
+/// figure's stem is its file name in a sweep's plots folder: loads_<J>__<parameter>,
+/// attitude_and_other_peaks__<parameter>.
 class SweepFigures {
 public:
   explicit SweepFigures(const solve::SweepTable& t);

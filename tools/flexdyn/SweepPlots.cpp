@@ -6,8 +6,6 @@
 
 #include "solve/SweepTableReader.hpp"
 
-#include <string>
-
 namespace flexdyn::cli {
 
 std::vector<std::filesystem::path> writeSweepPlots(const std::filesystem::path& table,
@@ -20,13 +18,7 @@ std::vector<std::filesystem::path> writeSweepPlots(const std::filesystem::path& 
   std::filesystem::create_directories(dir);
   const WorkDirectory work;
   for (const NamedPlot& f : figures.figures) {
-    // The figure's stem is "sweep_<input index>_<appendage or other>": the file is named after
-    // what it shows and the input's name.
-    const std::size_t number = std::stoul(f.stem.substr(6)), rest = f.stem.find('_', 6) + 1;
-    const std::string what = f.stem.substr(rest);
-    const std::filesystem::path out =
-        dir / ((what == "other" ? std::string("attitude_and_other_peaks") : "loads_" + what) +
-               "__" + fileStem("/" + t.inputs.at(number).name) + ".png");
+    const std::filesystem::path out = dir / (f.stem + ".png");
     writeAtomically(out, [&](const std::filesystem::path& tmp) {
       renderPlot(f.plot, PlotFormat::Png, tmp, gnuplot, work.path(), f.stem);
     });
