@@ -51,11 +51,13 @@ int runSimulate(const std::vector<std::string>& args) {
   // A resumed run: the scenario kept in the results, the last checkpoint there.
   std::optional<solve::Checkpoint> from;
   std::filesystem::path resumed;
+  std::optional<std::string> inputsBefore; // the files the run read, as it began
   if (resume) {
     resumed = vm["resume"].as<std::string>();
     const solve::ResultsReader r(resumed);
     if (r.status() == "complete")
       throw std::runtime_error(resumed.string() + ": the run is complete: nothing to resume");
+    inputsBefore = r.rootAttribute("input_files");
     from = solve::readCheckpoint(resumed);
   }
   const solve::Scenario scenario = [&] {
@@ -65,11 +67,9 @@ int runSimulate(const std::vector<std::string>& args) {
     if (!text || !file) throw std::runtime_error(resumed.string() + ": no scenario to resume");
     return solve::parseScenario(*text, *file);
   }();
-  if (resume) { // the files the run read hold what they held when it began
-    const auto before = solve::ResultsReader(resumed).rootAttribute("input_files");
+  if (inputsBefore) { // the files the run read hold what they held when it began
     const std::vector<std::string> changed =
-        before ? solve::changedInputs(*before, solve::ScenarioInputDigest{}.listing(scenario))
-               : std::vector<std::string>{};
+        solve::changedInputs(*inputsBefore, solve::ScenarioInputDigest{}.listing(scenario));
     if (!changed.empty()) {
       std::string list;
       for (const std::string& c : changed) list += (list.empty() ? "" : ", ") + c;
