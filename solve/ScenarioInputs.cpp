@@ -7,7 +7,6 @@
 #include "fem/DeckReader.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 #include <variant>
 
@@ -66,14 +65,7 @@ std::string ScenarioInputDigest::listing(const Scenario& s) {
   std::string lines;
   for (const fs::path& f : scenarioInputFiles(s)) {
     auto [at, added] = files_.try_emplace(f);
-    if (added) {
-      at->second = "missing";
-      if (std::ifstream in(f, std::ios::binary); in) {
-        std::ostringstream text;
-        text << in.rdbuf();
-        at->second = fnv1a64(text.str());
-      }
-    }
+    if (added) at->second = fnv1a64File(f).value_or("missing");
     lines += at->second + ' ' + f.string() + '\n';
   }
   return lines;

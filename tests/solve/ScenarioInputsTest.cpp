@@ -2,8 +2,9 @@
 // compares: a database, a deck with the file it INCLUDEs, the csv: tables of a force history, a
 // hinge torque and an array drive command, and [[internal_loads]] matrices, each once; the
 // digest changes when one file's content changes, and not when a file is written again with the
-// same content.
+// same content; a file's digest, read in blocks, is the digest of its bytes.
 #include "solve/ScenarioInputs.hpp"
+#include "solve/ContentHash.hpp"
 #include "solve/Scenario.hpp"
 #include "tests/tools/RunFlexdyn.hpp"
 
@@ -92,5 +93,21 @@ TEST(ScenarioInputs, DigestChangesWhenAFilesContentChanges) {
   }
   fs::remove(dir / "wing.h5"); // a missing file counts too
   EXPECT_NE(solve::ScenarioInputDigest{}(s), first);
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioInputs, FileDigestIsTheTextDigestOfItsBytes) {
+  // FNV-1a 64 reference values (the published test vectors): "" and "a".
+  EXPECT_EQ(solve::fnv1a64(""), "fnv1a64:cbf29ce484222325");
+  EXPECT_EQ(solve::fnv1a64("a"), "fnv1a64:af63dc4c8601ec8c");
+  const fs::path dir = test::emptyDirectory("flexdyn-file-digest");
+  std::string bytes;
+  for (int i = 0; i < 200000; ++i)
+    bytes += static_cast<char>((i * 7919) % 256); // over three 64 KiB blocks
+  write(dir / "big.bin", bytes);
+  write(dir / "empty.bin", "");
+  EXPECT_EQ(solve::fnv1a64File(dir / "big.bin"), solve::fnv1a64(bytes));
+  EXPECT_EQ(solve::fnv1a64File(dir / "empty.bin"), solve::fnv1a64(""));
+  EXPECT_FALSE(solve::fnv1a64File(dir / "none.bin"));
   fs::remove_all(dir);
 }
