@@ -1,5 +1,6 @@
 #include "AtomicOutput.hpp"
 
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <system_error>
@@ -37,6 +38,14 @@ void writeAtomically(const fs::path& target,
     fs::remove_all(tmp, ec);
     throw;
   }
+}
+
+void writeTextAtomically(const fs::path& target, const std::string& text) {
+  writeAtomically(target, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out.flush()) throw std::runtime_error(target.string() + ": cannot write");
+  });
 }
 
 } // namespace flexdyn::cli

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
 
 namespace flexdyn::cli {
 
@@ -11,5 +12,8 @@ namespace flexdyn::cli {
 /// `target`. On any exception the temporary is removed and the target is untouched.
 void writeAtomically(const std::filesystem::path& target,
                      const std::function<void(const std::filesystem::path& tmp)>& write);
+
+/// `text` written to `target` so (std::runtime_error "<target>: cannot write" when it fails).
+void writeTextAtomically(const std::filesystem::path& target, const std::string& text);
 
 } // namespace flexdyn::cli

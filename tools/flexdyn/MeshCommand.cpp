@@ -7,7 +7,6 @@
 #include "fem/ModelGenerators.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 namespace flexdyn::cli {
@@ -68,13 +67,6 @@ int runMesh(const std::vector<std::string>& args) {
 
   const std::string kind = vm["kind"].as<std::string>();
   const std::filesystem::path out = vm["out"].as<std::string>();
-  auto writeDeck = [](const std::filesystem::path& file, const std::string& text) {
-    writeAtomically(file, [&](const std::filesystem::path& tmp) {
-      std::ofstream f(tmp);
-      f << text;
-      if (!f.flush()) throw std::runtime_error(file.string() + ": cannot write");
-    });
-  };
   if (kind == "station") {
     const std::string array = vm["array"].as<std::string>();
     if (array == "stick")
@@ -99,7 +91,7 @@ int runMesh(const std::vector<std::string>& args) {
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec) throw std::runtime_error(out.string() + ": cannot create directory: " + ec.message());
-    for (const fem::GeneratedDeck& d : decks) writeDeck(out / d.name, d.text);
+    for (const fem::GeneratedDeck& d : decks) writeTextAtomically(out / d.name, d.text);
     std::cerr << "flexdyn mesh: wrote " << decks.size() << " decks into " << out.string() << '\n';
     return 0;
   }
@@ -129,7 +121,7 @@ int runMesh(const std::vector<std::string>& args) {
     throw UsageError{"unknown mesh kind '" + kind +
                      "' (beam | lattice | t-beam | station | rollup-array)"};
   }
-  writeDeck(out, deck);
+  writeTextAtomically(out, deck);
   std::cerr << "flexdyn mesh: wrote " << out.string() << '\n';
   return 0;
 }

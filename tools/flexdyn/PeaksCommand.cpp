@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -109,11 +108,7 @@ int runPeaks(const std::vector<std::string>& args) {
   if (vm.count("csv")) {
     const std::string out = vm["csv"].as<std::string>();
     const std::string text = csvText(finder.peaks);
-    writeAtomically(out, [&](const std::filesystem::path& tmp) {
-      std::ofstream f(tmp);
-      f << text;
-      if (!f.flush()) throw std::runtime_error(out + ": cannot write");
-    });
+    writeTextAtomically(out, text);
     std::cerr << "flexdyn peaks: wrote " << out << '\n';
   }
   const std::vector<double>& t = reader.time();

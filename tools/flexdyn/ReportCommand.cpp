@@ -20,7 +20,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -153,11 +152,7 @@ std::vector<std::size_t> defaultListing(const solve::ResultsReader& r,
 
 /// The page, written atomically, said on stderr.
 void writePage(const fs::path& out, const std::string& html) {
-  writeAtomically(out, [&](const fs::path& tmp) {
-    std::ofstream f(tmp, std::ios::binary);
-    f << html;
-    if (!f.flush()) throw std::runtime_error(out.string() + ": cannot write");
-  });
+  writeTextAtomically(out, html);
   std::cerr << "flexdyn report: wrote " << out.string() << " (" << html.size() / 1024 << " KiB)\n";
 }
 

@@ -5,7 +5,6 @@
 
 #include "fem/RollupArray.hpp"
 
-#include <fstream>
 #include <iostream>
 
 namespace flexdyn::cli {
@@ -86,11 +85,7 @@ int runMeshRollupArray(const std::vector<std::string>& args) {
     throw UsageError{e.what()};
   }
   const std::filesystem::path out = vm["out"].as<std::string>();
-  writeAtomically(out, [&](const std::filesystem::path& tmp) {
-    std::ofstream f(tmp);
-    f << deck;
-    if (!f.flush()) throw std::runtime_error(out.string() + ": cannot write");
-  });
+  writeTextAtomically(out, deck);
   std::cerr << "flexdyn mesh: wrote " << out.string() << '\n';
   return 0;
 }

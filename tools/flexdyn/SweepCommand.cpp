@@ -22,7 +22,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <optional>
 
@@ -146,14 +145,6 @@ solve::CaseRow finishedRow(const solve::SweepDefinition& d, const SweepFolder& f
   return row;
 }
 
-void writeText(const fs::path& target, const std::string& text) {
-  writeAtomically(target, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(target.string() + ": cannot write");
-  });
-}
-
 std::string caseList(const solve::SweepTableWriter& t, solve::CaseStatus s) {
   std::string list;
   for (const solve::CaseRow& r : t.rows())
@@ -275,8 +266,8 @@ int runSweep(const std::vector<std::string>& args) {
   const solve::SweepTableWriter table(d, cases, std::move(rows));
   std::string command = "flexdyn sweep";
   for (const std::string& s : args) command += " " + s;
-  writeText(folder.path() / "sweep.csv", table.csv());
-  writeText(folder.path() / "envelope.csv", table.envelopeCsv());
+  writeTextAtomically(folder.path() / "sweep.csv", table.csv());
+  writeTextAtomically(folder.path() / "envelope.csv", table.envelopeCsv());
   writeAtomically(folder.path() / "sweep.h5", [&](const fs::path& tmp) {
     table.writeHdf5(tmp, {"flexdyn " FLEXDYN_VERSION, command});
   });

@@ -22,14 +22,6 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-void writeText(const fs::path& target, const std::string& text) {
-  writeAtomically(target, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(target.string() + ": cannot write");
-  });
-}
-
 /// The value of `key = value` in a manifest's text ("" when absent).
 std::string field(const std::string& text, const std::string& key) {
   std::istringstream in(text);
@@ -70,7 +62,7 @@ void SweepFolder::claim(const solve::SweepDefinition& d, std::size_t cases, bool
                                  field(text, k) + "); run it into another --out");
     return;
   }
-  writeText(manifest, text);
+  writeTextAtomically(manifest, text);
 }
 
 std::optional<SweepFolder::Outcome> SweepFolder::outcome(std::size_t index,
@@ -92,8 +84,8 @@ void SweepFolder::record(std::size_t index, const Outcome& o) const {
   std::string message = o.message;
   for (char& c : message)
     if (c == '\n') c = ' ';
-  writeText(caseFolder(index) / "outcome.txt",
-            std::string(solve::toString(o.status)) + "\n" + message + "\n");
+  writeTextAtomically(caseFolder(index) / "outcome.txt",
+                      std::string(solve::toString(o.status)) + "\n" + message + "\n");
 }
 
 std::string SweepFolder::inputs(std::size_t index) const {
@@ -108,8 +100,8 @@ void SweepFolder::writeScenario(std::size_t index, const std::string& text,
   const fs::path folder = caseFolder(index);
   fs::create_directories(folder);
   fs::remove(folder / "outcome.txt");
-  writeText(folder / "scenario.toml", text);
-  writeText(folder / "inputs.txt", inputs + "\n");
+  writeTextAtomically(folder / "scenario.toml", text);
+  writeTextAtomically(folder / "inputs.txt", inputs + "\n");
 }
 
 } // namespace flexdyn::cli

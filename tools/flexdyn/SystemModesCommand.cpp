@@ -8,7 +8,6 @@
 #include "solve/Scenario.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -130,11 +129,7 @@ int runSystemModes(const std::vector<std::string>& args) {
 
   if (vm.count("out")) {
     const std::string out = vm["out"].as<std::string>();
-    writeAtomically(out, [&](const std::filesystem::path& tmp) {
-      std::ofstream f(tmp);
-      f << csv.str();
-      if (!f.flush()) throw std::runtime_error(out + ": cannot write");
-    });
+    writeTextAtomically(out, csv.str());
     std::cerr << "flexdyn system-modes: wrote " << out << '\n';
   }
   std::cout << text.str();
