@@ -8,13 +8,13 @@
 #include "solve/RandomDraws.hpp"
 #include "solve/Scenario.hpp"
 #include "solve/SweepDefinition.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <string>
-#include <unistd.h>
 
 namespace flexdyn::solve {
 namespace {
@@ -55,10 +55,7 @@ output_interval = 0.1
 class SweepCasesTest : public ::testing::Test {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sweep-cases-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    dir_ = flexdyn::test::emptyDirectory("sweep-cases", true);
     fs::create_directories(dir_ / "base");
     write(dir_ / "base" / "base.toml", kBase);
     write(dir_ / "base" / "thrust.csv", "time,value\n0,0\n1,1\n");

@@ -6,6 +6,7 @@
 #include "DatabaseSurgery.hpp"
 #include "synth/DatabaseVerifier.hpp"
 #include "synth/ModalDatabase.hpp"
+#include "tests/tools/RunFlexdyn.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -17,7 +18,6 @@
 #include <fstream>
 #include <functional>
 #include <random>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace flexdyn::synth;
@@ -71,11 +71,7 @@ ComponentModes makeArm() {
 class DatabaseCorruption : public ::testing::Test {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flexdyn-corrupt-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = flexdyn::test::emptyDirectory("flexdyn-corrupt", true);
     good_ = dir_ / "good.h5";
     ModalDatabase::create(good_, {"m", "kg", "s", "N"}).writeComponent(makeArm());
     broken_ = dir_ / "broken.h5";
